@@ -1,0 +1,5 @@
+add_subdirectory(volume)
+add_subdirectory(render)
+add_subdirectory(composite)
+add_subdirectory(mesh_map)
+add_subdirectory(app)
