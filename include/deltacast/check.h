@@ -41,16 +41,16 @@ template <class A, class B>
 
 }  // namespace deltacast
 
-#define DELTACAST_CHECK(cond) \
-  do {                        \
+#define DELTACAST_CHECK(cond)                                                  \
+  do {                                                                         \
     if (!(cond)) ::deltacast::detail::check_failed(__FILE__, __LINE__, #cond); \
   } while (false)
 
-#define DELTACAST_CHECK_OP(a, op, b)                                                       \
-  do {                                                                                     \
-    const auto& dc_a_ = (a);                                                               \
-    const auto& dc_b_ = (b);                                                               \
-    if (!(dc_a_ op dc_b_))                                                                 \
+#define DELTACAST_CHECK_OP(a, op, b)                                                             \
+  do {                                                                                           \
+    const auto& dc_a_ = (a);                                                                     \
+    const auto& dc_b_ = (b);                                                                     \
+    if (!(dc_a_ op dc_b_))                                                                       \
       ::deltacast::detail::check_op_failed(__FILE__, __LINE__, #a " " #op " " #b, dc_a_, dc_b_); \
   } while (false)
 

@@ -2,9 +2,10 @@
 //
 // Values are float32, x fastest, then y, then z. Sampling is trilinear between voxel centres with
 // clamp-to-edge at the faces of the whole volume. Positions are given either in world space or in
-// continuous index space u, where voxel i's centre is at u = i (u = (world - origin) / spacing - 0.5).
-// A VoxelBlock only holds its box: a caller must keep sample positions within reach of it (ghosts),
-// which DELTACAST_CHECK guards in debug builds only because it sits in the innermost loop.
+// continuous index space u, where voxel i's centre is at u = i (u = (world - origin) / spacing -
+// 0.5). A VoxelBlock only holds its box: a caller must keep sample positions within reach of it
+// (ghosts), which DELTACAST_CHECK guards in debug builds only because it sits in the innermost
+// loop.
 #pragma once
 
 #include <algorithm>
@@ -79,7 +80,8 @@ class VoxelBlock {
   }
 
   // How many voxels of ghost a block needs around its owned voxels so that every read of a sample
-  // within `reach_voxels` of the owned box (the previous sample, refinement, gradients) stays inside.
+  // within `reach_voxels` of the owned box (the previous sample, refinement, gradients) stays
+  // inside.
   static int ghost_for_reach(float reach_voxels) {
     return static_cast<int>(std::ceil(reach_voxels)) + 2;
   }

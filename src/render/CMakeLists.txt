@@ -1,1 +1,8 @@
-# deltacast::render
+add_library(deltacast_render
+  camera.cpp
+  ray_caster.cpp
+  transfer_function.cpp)
+add_library(deltacast::render ALIAS deltacast_render)
+target_include_directories(deltacast_render PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(deltacast_render PUBLIC deltacast::volume glm::glm)
+deltacast_target_defaults(deltacast_render)

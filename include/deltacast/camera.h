@@ -1,0 +1,72 @@
+// Pinhole (perspective) or orthographic camera, given as users of VTK/ParaView give it.
+//
+// eye, look_at and up are world positions/vectors; fovy_deg is the vertical field of view in
+// degrees (VTK's ViewAngle). An orthographic camera has a view height in world units instead (VTK's
+// ParallelScale is half of it). Screen pixel (x, y) has x to the right, y downwards; its ray goes
+// through the pixel centre (x + 0.5, y + 0.5). Ray directions are unit length, so ray parameters
+// are world distances.
+#pragma once
+
+#include <optional>
+
+#include <glm/glm.hpp>
+
+#include "deltacast/grid.h"
+#include "deltacast/image.h"
+
+namespace deltacast {
+
+struct CameraSpec {
+  glm::vec3 eye{0.5f, 0.5f, 3.0f};
+  glm::vec3 look_at{0.5f, 0.5f, 0.5f};
+  glm::vec3 up{0.0f, 1.0f, 0.0f};
+  float fovy_deg = 30.0f;
+  bool orthographic = false;
+  float ortho_height = 1.0f;
+  int width_px = 256;
+  int height_px = 256;
+};
+
+struct Ray {
+  glm::vec3 origin{0.0f};
+  glm::vec3 dir{0.0f, 0.0f, -1.0f};  // unit length
+};
+
+class Camera {
+ public:
+  // Throws UserError for a degenerate camera (eye == look_at, up parallel to the view direction,
+  // fovy outside (0, 180), non-positive image size or ortho height).
+  explicit Camera(const CameraSpec& spec);
+
+  const CameraSpec& spec() const { return spec_; }
+  int width_px() const { return spec_.width_px; }
+  int height_px() const { return spec_.height_px; }
+  Rect screen() const { return {0, 0, spec_.width_px, spec_.height_px}; }
+  glm::vec3 forward() const { return forward_; }
+
+  Ray ray(int x, int y) const;
+
+  // Continuous screen position of a world point (pixel centres at +0.5), or nothing when the point
+  // is not in front of a perspective eye.
+  std::optional<glm::vec2> project(const glm::vec3& world) const;
+
+  // Pixels whose ray may meet the box: the bounding rectangle of its projection, grown by one pixel
+  // and clipped to the screen. The whole screen when part of the box is behind a perspective eye.
+  Rect bounding_rect(const Box3f& box) const;
+
+  // A point standing in for the eye when ordering blocks front to back: the eye itself, or for an
+  // orthographic camera a point far behind the screen along the view direction.
+  glm::vec3 ordering_eye(const Box3f& scene) const;
+
+ private:
+  CameraSpec spec_;
+  glm::vec3 forward_{0.0f}, right_{0.0f}, up_{0.0f};
+  float half_h_ = 0.0f;  // tan(fovy/2) or ortho_height/2
+  float half_w_ = 0.0f;
+};
+
+// The camera of frame `frame` of an orbit: the eye turned by frame * degrees_per_frame about the
+// up vector through the look-at point.
+CameraSpec orbit(const CameraSpec& start, int frame, float degrees_per_frame);
+
+}  // namespace deltacast

@@ -1,0 +1,75 @@
+// Piecewise-linear RGBA transfer function over the scalar value, for direct volume rendering.
+//
+// Control points (value, r, g, b, opacity) with strictly increasing values; between points each
+// channel is interpolated linearly, outside them the end points hold. Colours are not
+// premultiplied. Opacity is the opacity of a slab `unit_distance` thick (world units), as VTK's
+// ScalarOpacityUnitDistance: a step of length dt gets alpha = 1 - (1 - opacity)^(dt / unit).
+//
+// File format (text, one control point per line, '#' starts a comment, blank lines ignored):
+//   # value  red  green  blue  opacity
+//   0.10     0.0  0.2    0.8   0.0
+//   0.50     1.0  0.6    0.1   0.4
+// with every channel in [0, 1] and values strictly increasing. A line "unit DISTANCE" sets the
+// unit distance (world units); without it the renderer's default applies.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace deltacast {
+
+struct TfPoint {
+  float value = 0.0f;
+  glm::vec4 rgba{0.0f};  // colour and opacity per unit distance
+};
+
+class TransferFunction {
+ public:
+  TransferFunction() = default;
+  // Throws UserError (naming `source_name`) when points are empty, unordered or out of range.
+  TransferFunction(std::vector<TfPoint> points, const std::string& source_name);
+
+  const std::vector<TfPoint>& points() const { return points_; }
+  glm::vec4 evaluate(float value) const;
+  // True when opacity is zero for every value in [lo, hi]: what lets empty space be skipped.
+  bool transparent_over(float lo, float hi) const;
+
+  std::optional<float> unit_distance;  // from the file, if it gave one
+
+ private:
+  std::vector<TfPoint> points_;
+};
+
+TransferFunction parse_transfer_function(const std::string& text, const std::string& source_name);
+TransferFunction load_transfer_function(const std::string& path);
+// For the analytic volumes (values about 0..1.5): faint blue haze at low values, orange at 0.5,
+// near-white dense cores.
+TransferFunction default_transfer_function();
+
+// The transfer function sampled for one step length: premultiplied colour and step-corrected alpha
+// in a table over [lo, hi] with linear interpolation between entries. Entries whose opacity is zero
+// stay exactly zero, so skipping transparent ranges changes nothing.
+class StepTable {
+ public:
+  StepTable() = default;
+  StepTable(const TransferFunction& tf, float step_world, float unit_distance, int entries = 4096);
+
+  glm::vec4 lookup(float value) const {
+    float x = (value - lo_) * scale_;
+    x = x < 0.0f ? 0.0f : (x > last_ ? last_ : x);
+    const int i = static_cast<int>(x);
+    const int j = i + 1 < static_cast<int>(table_.size()) ? i + 1 : i;
+    const float f = x - static_cast<float>(i);
+    return table_[static_cast<std::size_t>(i)] +
+           f * (table_[static_cast<std::size_t>(j)] - table_[static_cast<std::size_t>(i)]);
+  }
+
+ private:
+  std::vector<glm::vec4> table_;
+  float lo_ = 0.0f, scale_ = 1.0f, last_ = 0.0f;
+};
+
+}  // namespace deltacast

@@ -1,0 +1,118 @@
+#include "deltacast/camera.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <limits>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include "deltacast/check.h"
+
+namespace deltacast {
+
+Camera::Camera(const CameraSpec& spec) : spec_(spec) {
+  if (spec.width_px <= 0 || spec.height_px <= 0) {
+    std::ostringstream s;
+    s << "image size " << spec.width_px << "x" << spec.height_px
+      << " is empty: give a width and height of at least 1 pixel";
+    throw UserError(s.str());
+  }
+  const glm::vec3 view = spec.look_at - spec.eye;
+  if (glm::length(view) <= 0.0f || !std::isfinite(glm::length(view))) {
+    throw UserError("--eye and --look-at are the same point: the camera needs a view direction");
+  }
+  forward_ = glm::normalize(view);
+  const glm::vec3 side = glm::cross(forward_, spec.up);
+  if (glm::length(side) < 1e-6f * std::max(1.0f, glm::length(spec.up))) {
+    throw UserError("--up is zero or parallel to the view direction: give an up vector across it");
+  }
+  right_ = glm::normalize(side);
+  up_ = glm::cross(right_, forward_);
+  if (spec.orthographic) {
+    if (!(spec.ortho_height > 0.0f)) {
+      std::ostringstream s;
+      s << "--ortho " << spec.ortho_height << " is not a view height: give a positive height";
+      throw UserError(s.str());
+    }
+    half_h_ = 0.5f * spec.ortho_height;
+  } else {
+    if (!(spec.fovy_deg > 0.0f && spec.fovy_deg < 180.0f)) {
+      std::ostringstream s;
+      s << "--fovy " << spec.fovy_deg << " is out of range: give degrees in (0, 180)";
+      throw UserError(s.str());
+    }
+    half_h_ = std::tan(0.5f * glm::radians(spec.fovy_deg));
+  }
+  half_w_ = half_h_ * static_cast<float>(spec.width_px) / static_cast<float>(spec.height_px);
+}
+
+Ray Camera::ray(int x, int y) const {
+  const float sx =
+      (2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(spec_.width_px) - 1.0f) * half_w_;
+  const float sy =
+      (1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(spec_.height_px)) *
+      half_h_;
+  if (spec_.orthographic) {
+    return {spec_.eye + sx * right_ + sy * up_, forward_};
+  }
+  return {spec_.eye, glm::normalize(forward_ + sx * right_ + sy * up_)};
+}
+
+std::optional<glm::vec2> Camera::project(const glm::vec3& world) const {
+  const glm::vec3 d = world - spec_.eye;
+  float px = glm::dot(d, right_);
+  float py = glm::dot(d, up_);
+  if (!spec_.orthographic) {
+    const float z = glm::dot(d, forward_);
+    if (!(z > 1e-6f)) return std::nullopt;
+    px /= z;
+    py /= z;
+  }
+  const float x = (px / half_w_ + 1.0f) * 0.5f * static_cast<float>(spec_.width_px);
+  const float y = (1.0f - py / half_h_) * 0.5f * static_cast<float>(spec_.height_px);
+  return glm::vec2(x, y);
+}
+
+Rect Camera::bounding_rect(const Box3f& box) const {
+  glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (int c = 0; c < 8; ++c) {
+    const glm::vec3 p((c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y,
+                      (c & 4) ? box.hi.z : box.lo.z);
+    const auto s = project(p);
+    if (!s) return screen();
+    lo = glm::min(lo, *s);
+    hi = glm::max(hi, *s);
+  }
+  // Pixel x is covered when its centre x + 0.5 lies in [lo, hi]; one pixel of slack absorbs the
+  // difference between projected corners and the rays actually cast.
+  const float kMax = 1e9f;
+  lo = glm::clamp(lo, glm::vec2(-kMax), glm::vec2(kMax));
+  hi = glm::clamp(hi, glm::vec2(-kMax), glm::vec2(kMax));
+  const Rect r{
+      static_cast<int>(std::floor(lo.x - 0.5f)) - 1, static_cast<int>(std::floor(lo.y - 0.5f)) - 1,
+      static_cast<int>(std::ceil(hi.x - 0.5f)) + 2, static_cast<int>(std::ceil(hi.y - 0.5f)) + 2};
+  return intersect(r, screen());
+}
+
+glm::vec3 Camera::ordering_eye(const Box3f& scene) const {
+  if (!spec_.orthographic) return spec_.eye;
+  // Parallel rays move along each axis in the sign of the view direction: put the stand-in eye
+  // beyond the scene on the side they come from, or at the eye where they do not move.
+  glm::vec3 e = spec_.eye;
+  for (int a = 0; a < 3; ++a) {
+    if (forward_[a] > 0.0f) e[a] = scene.lo[a] - 1.0f;
+    if (forward_[a] < 0.0f) e[a] = scene.hi[a] + 1.0f;
+  }
+  return e;
+}
+
+CameraSpec orbit(const CameraSpec& start, int frame, float degrees_per_frame) {
+  CameraSpec c = start;
+  const float angle = glm::radians(degrees_per_frame * static_cast<float>(frame));
+  const glm::vec3 axis = glm::normalize(start.up);
+  c.eye = start.look_at + glm::angleAxis(angle, axis) * (start.eye - start.look_at);
+  return c;
+}
+
+}  // namespace deltacast

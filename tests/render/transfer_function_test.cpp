@@ -1,0 +1,66 @@
+#include "deltacast/transfer_function.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "deltacast/check.h"
+
+namespace deltacast {
+namespace {
+
+TEST(TransferFunction, InterpolatesAndClamps) {
+  const TransferFunction tf =
+      parse_transfer_function("# comment\n0.0 0 0 0 0\n\n1.0 1 0.5 0 0.8  # end\n", "test");
+  EXPECT_EQ(tf.evaluate(-1.0f), glm::vec4(0.0f));
+  EXPECT_EQ(tf.evaluate(2.0f), glm::vec4(1.0f, 0.5f, 0.0f, 0.8f));
+  const glm::vec4 mid = tf.evaluate(0.25f);
+  EXPECT_FLOAT_EQ(mid.r, 0.25f);
+  EXPECT_FLOAT_EQ(mid.a, 0.2f);
+  EXPECT_FALSE(tf.unit_distance.has_value());
+}
+
+TEST(TransferFunction, TransparentRanges) {
+  const TransferFunction tf = parse_transfer_function(
+      "0 0 0 0 0\n0.3 1 1 1 0\n0.4 1 1 1 0.5\n0.6 1 1 1 0\n1 0 0 0 0\nunit 0.25\n", "test");
+  EXPECT_TRUE(tf.transparent_over(0.0f, 0.3f));
+  EXPECT_FALSE(tf.transparent_over(0.0f, 0.31f));
+  EXPECT_FALSE(tf.transparent_over(0.35f, 0.36f));
+  EXPECT_TRUE(tf.transparent_over(0.6f, 5.0f));
+  EXPECT_FALSE(tf.transparent_over(0.2f, 0.9f));  // spans the bump with zero ends
+  ASSERT_TRUE(tf.unit_distance.has_value());
+  EXPECT_FLOAT_EQ(*tf.unit_distance, 0.25f);
+}
+
+TEST(TransferFunction, RejectsBadFiles) {
+  EXPECT_THROW(parse_transfer_function("", "t"), UserError);
+  EXPECT_THROW(parse_transfer_function("0 0 0 0\n", "t"), UserError);
+  EXPECT_THROW(parse_transfer_function("0 0 0 0 0 7\n", "t"), UserError);
+  EXPECT_THROW(parse_transfer_function("0 0 0 0 0\n0 1 1 1 1\n", "t"), UserError);
+  EXPECT_THROW(parse_transfer_function("0 0 0 0 1.5\n", "t"), UserError);
+  EXPECT_THROW(parse_transfer_function("0 0 0 x 1\n", "t"), UserError);
+  EXPECT_THROW(parse_transfer_function("unit -1\n0 0 0 0 0\n", "t"), UserError);
+  EXPECT_THROW(load_transfer_function("/nonexistent/tf.txt"), UserError);
+}
+
+TEST(StepTable, CorrectsOpacityForStepLength) {
+  const TransferFunction tf({{0.0f, {1, 0.5f, 0, 0.4f}}, {1.0f, {1, 0.5f, 0, 0.4f}}}, "t");
+  const StepTable half(tf, 0.5f, 1.0f);
+  const glm::vec4 c = half.lookup(0.3f);
+  const float a = 1.0f - std::pow(0.6f, 0.5f);
+  EXPECT_NEAR(c.a, a, 1e-6f);
+  EXPECT_NEAR(c.g, 0.5f * a, 1e-6f);  // premultiplied
+  // Two half steps compose to one unit step.
+  EXPECT_NEAR(1.0f - (1.0f - c.a) * (1.0f - c.a), 0.4f, 1e-6f);
+}
+
+TEST(StepTable, ZeroOpacityStaysExactlyZero) {
+  const TransferFunction tf = default_transfer_function();
+  const StepTable t(tf, 0.01f, 0.02f);
+  EXPECT_EQ(t.lookup(0.05f), glm::vec4(0.0f));
+  EXPECT_EQ(t.lookup(-3.0f), glm::vec4(0.0f));
+  EXPECT_GT(t.lookup(0.5f).a, 0.0f);
+}
+
+}  // namespace
+}  // namespace deltacast
