@@ -1,7 +1,15 @@
 // The paper's analytic test data: a sum of Gaussian point and line sources over the unit cube.
 //
-// value(p) = sum_points A * exp(-|p - c|^2 / (2 s^2)) + sum_lines A * exp(-dist(p, [a, b])^2 / (2 s^2))
-// with positions, sigmas in world units (the unit cube).
+//   value(p) = sum over points of A * exp(-|p - c|^2 / (2 s^2))
+//            + sum over lines of A * exp(-dist(p, [a, b])^2 / (2 s^2))
+// with positions and sigmas in world units (the unit cube); dist is to the segment, so past an end
+// it is the distance to that end point.
+//
+// A term whose exponent |d|^2 / (2 s^2) reaches kGaussianCutoffExponent (beyond ~5.7 sigma, where
+// it is below 1.2e-7 of its amplitude, under float resolution of a value near the amplitude) counts
+// as exactly 0. Empty space is then exactly 0, which lets the renderer's min/max octree skip it,
+// and sample_field visits each source only within its support. value() and sample_field() apply the
+// same rule in the same order, so they agree at voxel centres.
 #pragma once
 
 #include <string>
@@ -12,6 +20,8 @@
 #include "deltacast/grid.h"
 
 namespace deltacast {
+
+inline constexpr float kGaussianCutoffExponent = 16.0f;
 
 struct PointSource {
   glm::vec3 centre{0.5f};

@@ -1,1 +1,11 @@
-# deltacast::volume
+# deltacast::volume: grids, block decomposition, the analytic Gaussian sources.
+add_library(deltacast_volume
+  block_decomposition.cpp
+  gaussian_field.cpp
+  volume_spec.cpp)
+add_library(deltacast::volume ALIAS deltacast_volume)
+target_include_directories(deltacast_volume PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(deltacast_volume
+  PUBLIC glm::glm
+  PRIVATE nlohmann_json::nlohmann_json)
+deltacast_target_defaults(deltacast_volume)

@@ -1,0 +1,28 @@
+// The analytic volume named on the command line: "gaussian", "gaussian:SIZE" or "gaussian:XxYxZ".
+//
+// Pure string parsing, no I/O. The volume fills the unit cube (see unit_cube_grid) with dims
+// voxels.
+#pragma once
+
+#include <string>
+
+#include <glm/glm.hpp>
+
+namespace deltacast {
+
+inline constexpr int kDefaultGaussianSize = 128;
+inline constexpr int kMaxVolumeSize = 65536;  // voxels along one axis
+
+struct GaussianSpec {
+  glm::ivec3 dims{kDefaultGaussianSize};
+};
+
+// True when `text` names the analytic volume ("gaussian" or "gaussian:..."), so a caller can tell
+// it from a file name before parsing it.
+bool names_gaussian_volume(const std::string& text);
+
+// "gaussian" -> 128^3, "gaussian:SIZE" -> SIZE^3, "gaussian:XxYxZ" -> X*Y*Z; each size an integer
+// in 1..kMaxVolumeSize. Throws UserError, one line naming the text and the accepted forms.
+GaussianSpec parse_gaussian_spec(const std::string& text);
+
+}  // namespace deltacast
