@@ -1,0 +1,22 @@
+// Ordered compositing of the fragments a rank received for its regions. Pure: no communication.
+#pragma once
+
+#include <vector>
+
+#include "deltacast/image.h"
+#include "deltacast/regions.h"
+#include "deltacast/wire_format.h"
+
+namespace deltacast {
+
+// One image per region of `my_regions` (same order), each covering grid.rect(region): the
+// fragments of that region blended front to back with over(), in increasing
+// visibility_rank[block] (the position of each block in the front-to-back order, see
+// visibility.h). Pixels no fragment covers stay zero (transparent). Throws InternalError for a
+// fragment of a region not in my_regions, outside its region's rect, of an unknown block, or a
+// second fragment of the same (block, region).
+std::vector<Image> composite(const std::vector<Fragment>& fragments,
+                             const std::vector<int>& my_regions, const RegionGrid& grid,
+                             const std::vector<int>& visibility_rank);
+
+}  // namespace deltacast

@@ -1,0 +1,46 @@
+// Redistribution of the local images to the owners of the screen regions (paper Sec. 4.3.2, 5).
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "deltacast/communicator.h"
+#include "deltacast/image.h"
+#include "deltacast/regions.h"
+#include "deltacast/wire_format.h"
+
+namespace deltacast {
+
+enum class ExchangeMethod {
+  Alltoallv,     // one MPI_Alltoallv carrying every rank's fragments for every owner
+  PointToPoint,  // one non-blocking message per (sender, owner) pair that shares a fragment
+};
+
+// "alltoallv" | "p2p"; anything else throws UserError naming the value.
+ExchangeMethod parse_exchange_method(std::string_view text);
+std::string_view to_string(ExchangeMethod method);
+
+// What one rank's redistribution moved. Only the fragments count here, not the small allgather of
+// rectangles that precedes them; bytes are wire bytes (header + 16 per pixel, wire_format.h).
+struct ExchangeStats {
+  std::uint64_t bytes_sent = 0;        // to other ranks, read from the communicator's counters
+  std::uint64_t messages_sent = 0;     // to other ranks, ditto
+  std::uint64_t bytes_kept_local = 0;  // wire size of the fragments for this rank's own regions
+  std::uint64_t pixels_sent = 0;       // pixels in the fragments sent to other ranks
+  std::uint64_t fragments_sent = 0;
+  std::vector<std::uint64_t> bytes_to;  // bytes to each destination rank (size() entries; own = 0)
+};
+
+// Collective. Every rank passes its local image (rect already clipped to the screen or not: only
+// the part inside the screen is sent), the same grid and the same owner table (size grid.count(),
+// values in [0, size())). Each rank sends each owner the non-empty intersections of its rect with
+// that owner's regions and keeps those for its own regions; an allgather of the rectangles first
+// tells every receiver exactly which (block, region, rect) fragments to expect, and a received set
+// that differs throws InternalError. Returns this rank's fragments sorted by (region, block);
+// both methods return identical fragments. `stats` may be null.
+std::vector<Fragment> redistribute(Communicator& comm, const LocalImage& mine,
+                                   const RegionGrid& grid, const std::vector<int>& owner,
+                                   ExchangeMethod method, ExchangeStats* stats);
+
+}  // namespace deltacast

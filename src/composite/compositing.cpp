@@ -1,0 +1,63 @@
+#include "deltacast/compositing.h"
+
+#include <algorithm>
+#include <string>
+
+namespace deltacast {
+
+std::vector<Image> composite(const std::vector<Fragment>& fragments,
+                             const std::vector<int>& my_regions, const RegionGrid& grid,
+                             const std::vector<int>& visibility_rank) {
+  // slot[region] = index into my_regions, -1 for regions owned elsewhere.
+  std::vector<int> slot(static_cast<std::size_t>(grid.count()), -1);
+  std::vector<Image> images;
+  images.reserve(my_regions.size());
+  for (std::size_t i = 0; i < my_regions.size(); ++i) {
+    const int region = my_regions[i];
+    DELTACAST_CHECK_EQ(slot[static_cast<std::size_t>(region)], -1);
+    slot[static_cast<std::size_t>(region)] = static_cast<int>(i);
+    images.emplace_back(grid.rect(region));
+  }
+
+  // Per region, the fragments in front-to-back order.
+  std::vector<std::vector<const Fragment*>> per_region(my_regions.size());
+  for (const Fragment& f : fragments) {
+    DELTACAST_CHECK(f.region >= 0 && f.region < grid.count());
+    const int s = slot[static_cast<std::size_t>(f.region)];
+    if (s < 0) {
+      throw InternalError("composite: fragment of region " + std::to_string(f.region) +
+                          " which this rank does not own");
+    }
+    DELTACAST_CHECK(f.block >= 0 && static_cast<std::size_t>(f.block) < visibility_rank.size());
+    DELTACAST_CHECK(intersect(f.image.rect(), grid.rect(f.region)) == f.image.rect());
+    per_region[static_cast<std::size_t>(s)].push_back(&f);
+  }
+
+  for (std::size_t s = 0; s < per_region.size(); ++s) {
+    auto& list = per_region[s];
+    const auto depth = [&](const Fragment* f) {
+      return visibility_rank[static_cast<std::size_t>(f->block)];
+    };
+    std::sort(list.begin(), list.end(),
+              [&](const Fragment* a, const Fragment* b) { return depth(a) < depth(b); });
+    for (std::size_t i = 1; i < list.size(); ++i) {
+      if (depth(list[i - 1]) == depth(list[i])) {
+        throw InternalError(
+            "composite: two fragments of region " + std::to_string(list[i]->region) +
+            " at visibility position " + std::to_string(depth(list[i])) + " (blocks " +
+            std::to_string(list[i - 1]->block) + ", " + std::to_string(list[i]->block) + ")");
+      }
+    }
+    // Front to back: what is accumulated so far lies in front of the next fragment.
+    Image& out = images[s];
+    for (const Fragment* f : list) {
+      const Rect& r = f->image.rect();
+      for (int y = r.y0; y < r.y1; ++y) {
+        for (int x = r.x0; x < r.x1; ++x) out.at(x, y) = over(out.at(x, y), f->image.at(x, y));
+      }
+    }
+  }
+  return images;
+}
+
+}  // namespace deltacast

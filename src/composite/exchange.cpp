@@ -1,0 +1,209 @@
+#include "deltacast/exchange.h"
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+#include <string>
+
+namespace deltacast {
+namespace {
+
+// What every rank learns about every other rank before any pixel moves: 5 int32, native order.
+struct RectRecord {
+  std::int32_t block, x0, y0, x1, y1;
+};
+
+struct PeerRect {
+  int block = 0;
+  Rect rect;
+};
+
+std::vector<PeerRect> allgather_rects(Communicator& comm, const LocalImage& mine) {
+  const Rect& r = mine.image.rect();
+  const RectRecord record{mine.block, r.x0, r.y0, r.x1, r.y1};
+  std::byte bytes[sizeof record];
+  std::memcpy(bytes, &record, sizeof record);
+  const std::vector<std::byte> all = comm.allgather(bytes);
+  std::vector<PeerRect> rects(static_cast<std::size_t>(comm.size()));
+  for (std::size_t i = 0; i < rects.size(); ++i) {
+    RectRecord peer;
+    std::memcpy(&peer, all.data() + i * sizeof peer, sizeof peer);
+    rects[i] = PeerRect{peer.block, Rect{peer.x0, peer.y0, peer.x1, peer.y1}};
+  }
+  return rects;
+}
+
+// One fragment a receiver expects from one source.
+struct Expected {
+  int block = 0;
+  int region = 0;
+  Rect rect;
+};
+
+struct Plan {
+  std::vector<std::vector<Expected>> from;  // per source rank; empty for this rank
+  std::vector<std::size_t> bytes_from;      // per source rank
+};
+
+Plan plan_receives(const std::vector<PeerRect>& rects, const RegionGrid& grid,
+                   const std::vector<int>& owner, int me) {
+  Plan plan;
+  plan.from.resize(rects.size());
+  plan.bytes_from.assign(rects.size(), 0);
+  for (std::size_t source = 0; source < rects.size(); ++source) {
+    if (static_cast<int>(source) == me) continue;
+    for (int region : regions_overlapping(grid, rects[source].rect)) {
+      if (owner[static_cast<std::size_t>(region)] != me) continue;
+      const Rect r = intersect(rects[source].rect, grid.rect(region));
+      plan.from[source].push_back(Expected{rects[source].block, region, r});
+      plan.bytes_from[source] += fragment_wire_bytes(r);
+    }
+  }
+  return plan;
+}
+
+void check_received(const std::vector<Fragment>& got, const std::vector<Expected>& expected,
+                    int source) {
+  const auto mismatch = [&](const std::string& what) {
+    throw InternalError("redistribution: fragments from rank " + std::to_string(source) +
+                        " differ from the expected set: " + what);
+  };
+  if (got.size() != expected.size()) {
+    mismatch(std::to_string(got.size()) + " received, " + std::to_string(expected.size()) +
+             " expected");
+  }
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    if (got[i].block != expected[i].block || got[i].region != expected[i].region ||
+        !(got[i].image.rect() == expected[i].rect)) {
+      mismatch("fragment " + std::to_string(i) + " is block " + std::to_string(got[i].block) +
+               " region " + std::to_string(got[i].region) + ", expected block " +
+               std::to_string(expected[i].block) + " region " + std::to_string(expected[i].region));
+    }
+  }
+}
+
+std::vector<std::vector<std::byte>> send_alltoallv(Communicator& comm,
+                                                   const std::vector<std::vector<std::byte>>& out,
+                                                   const std::vector<std::size_t>& bytes_from) {
+  std::vector<std::size_t> send_counts(out.size());
+  std::vector<std::byte> send;
+  send.reserve(std::accumulate(out.begin(), out.end(), std::size_t{0},
+                               [](std::size_t n, const auto& b) { return n + b.size(); }));
+  for (std::size_t dest = 0; dest < out.size(); ++dest) {
+    send_counts[dest] = out[dest].size();
+    send.insert(send.end(), out[dest].begin(), out[dest].end());
+  }
+  const std::vector<std::byte> received = comm.alltoallv(send, send_counts, bytes_from);
+  std::vector<std::vector<std::byte>> parts(out.size());
+  std::size_t offset = 0;
+  for (std::size_t source = 0; source < parts.size(); ++source) {
+    const auto begin = received.begin() + static_cast<std::ptrdiff_t>(offset);
+    parts[source].assign(begin, begin + static_cast<std::ptrdiff_t>(bytes_from[source]));
+    offset += bytes_from[source];
+  }
+  return parts;
+}
+
+std::vector<std::vector<std::byte>> send_point_to_point(
+    Communicator& comm, const std::vector<std::vector<std::byte>>& out,
+    const std::vector<std::size_t>& bytes_from) {
+  std::vector<SendBuffer> sends;
+  for (std::size_t dest = 0; dest < out.size(); ++dest) {
+    if (!out[dest].empty()) sends.push_back(SendBuffer{static_cast<int>(dest), out[dest]});
+  }
+  std::vector<ReceiveSpec> receives;
+  for (std::size_t source = 0; source < bytes_from.size(); ++source) {
+    if (bytes_from[source] > 0) {
+      receives.push_back(ReceiveSpec{static_cast<int>(source), bytes_from[source]});
+    }
+  }
+  std::vector<std::vector<std::byte>> got = comm.exchange(sends, receives);
+  std::vector<std::vector<std::byte>> parts(out.size());
+  for (std::size_t i = 0; i < receives.size(); ++i) {
+    parts[static_cast<std::size_t>(receives[i].source)] = std::move(got[i]);
+  }
+  return parts;
+}
+
+}  // namespace
+
+ExchangeMethod parse_exchange_method(std::string_view text) {
+  if (text == "alltoallv") return ExchangeMethod::Alltoallv;
+  if (text == "p2p") return ExchangeMethod::PointToPoint;
+  throw UserError("exchange method '" + std::string(text) + "' is not known: use alltoallv or p2p");
+}
+
+std::string_view to_string(ExchangeMethod method) {
+  switch (method) {
+    case ExchangeMethod::Alltoallv:
+      return "alltoallv";
+    case ExchangeMethod::PointToPoint:
+      return "p2p";
+  }
+  return "unknown";
+}
+
+std::vector<Fragment> redistribute(Communicator& comm, const LocalImage& mine,
+                                   const RegionGrid& grid, const std::vector<int>& owner,
+                                   ExchangeMethod method, ExchangeStats* stats) {
+  const int me = comm.rank();
+  const auto ranks = static_cast<std::size_t>(comm.size());
+  DELTACAST_CHECK_EQ(owner.size(), static_cast<std::size_t>(grid.count()));
+  for (int o : owner) DELTACAST_CHECK(o >= 0 && o < comm.size());
+  const Rect& my_rect = mine.image.rect();
+  if (!my_rect.empty()) {
+    DELTACAST_CHECK_EQ(mine.image.pixels().size(), static_cast<std::size_t>(my_rect.area()));
+  }
+
+  const std::vector<PeerRect> rects = allgather_rects(comm, mine);
+  DELTACAST_CHECK(rects[static_cast<std::size_t>(me)].rect == my_rect);
+  const Plan plan = plan_receives(rects, grid, owner, me);
+
+  ExchangeStats local;
+  local.bytes_to.assign(ranks, 0);
+  std::vector<Fragment> fragments;
+  std::vector<std::vector<std::byte>> out(ranks);
+  for (int region : regions_overlapping(grid, my_rect)) {
+    const Rect r = intersect(my_rect, grid.rect(region));
+    DELTACAST_CHECK(!r.empty());
+    const int dest = owner[static_cast<std::size_t>(region)];
+    if (dest == me) {
+      Fragment kept{mine.block, region, Image(r)};
+      for (int y = r.y0; y < r.y1; ++y) {
+        for (int x = r.x0; x < r.x1; ++x) kept.image.at(x, y) = mine.image.at(x, y);
+      }
+      fragments.push_back(std::move(kept));
+      local.bytes_kept_local += fragment_wire_bytes(r);
+    } else {
+      append_fragment(out[static_cast<std::size_t>(dest)], mine.block, region, mine.image, r);
+      local.pixels_sent += static_cast<std::uint64_t>(r.area());
+      ++local.fragments_sent;
+    }
+  }
+
+  const TrafficCounters before = comm.counters();
+  const std::vector<std::vector<std::byte>> parts =
+      method == ExchangeMethod::Alltoallv ? send_alltoallv(comm, out, plan.bytes_from)
+                                          : send_point_to_point(comm, out, plan.bytes_from);
+  const TrafficCounters& after = comm.counters();
+  local.bytes_sent = after.bytes_sent - before.bytes_sent;
+  local.messages_sent = after.messages_sent - before.messages_sent;
+  for (std::size_t dest = 0; dest < ranks; ++dest) {
+    local.bytes_to[dest] = after.bytes_to[dest] - before.bytes_to[dest];
+    DELTACAST_CHECK_EQ(local.bytes_to[dest], std::uint64_t{out[dest].size()});
+  }
+
+  for (std::size_t source = 0; source < ranks; ++source) {
+    if (static_cast<int>(source) == me) continue;
+    std::vector<Fragment> got = decode_fragments(parts[source]);
+    check_received(got, plan.from[source], static_cast<int>(source));
+    for (Fragment& f : got) fragments.push_back(std::move(f));
+  }
+  std::stable_sort(fragments.begin(), fragments.end(), [](const Fragment& a, const Fragment& b) {
+    return a.region != b.region ? a.region < b.region : a.block < b.block;
+  });
+  if (stats != nullptr) *stats = std::move(local);
+  return fragments;
+}
+
+}  // namespace deltacast

@@ -1,0 +1,57 @@
+#include "deltacast/gather.h"
+
+#include <string>
+
+#include "deltacast/wire_format.h"
+
+namespace deltacast {
+
+Image gather(Communicator& comm, const RegionGrid& grid, const std::vector<int>& owner,
+             const std::vector<Image>& my_region_images, int root) {
+  DELTACAST_CHECK_EQ(owner.size(), static_cast<std::size_t>(grid.count()));
+  const std::vector<int> mine = regions_of(owner, comm.rank());
+  DELTACAST_CHECK_EQ(my_region_images.size(), mine.size());
+
+  std::vector<std::byte> bytes;
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    const Rect r = grid.rect(mine[i]);
+    DELTACAST_CHECK(my_region_images[i].rect() == r);
+    append_fragment(bytes, kCompositedBlock, mine[i], my_region_images[i], r);
+  }
+
+  std::vector<std::size_t> counts;
+  if (comm.rank() == root) {
+    counts.assign(static_cast<std::size_t>(comm.size()), 0);
+    for (int region = 0; region < grid.count(); ++region) {
+      const int o = owner[static_cast<std::size_t>(region)];
+      DELTACAST_CHECK(o >= 0 && o < comm.size());
+      counts[static_cast<std::size_t>(o)] += fragment_wire_bytes(grid.rect(region));
+    }
+  }
+  const std::vector<std::byte> all = comm.gatherv(bytes, counts, root);
+  if (comm.rank() != root) return Image{};
+
+  // Parts arrive in rank order, each rank's regions ascending: the same walk as regions_of.
+  const std::vector<Fragment> regions = decode_fragments(all);
+  DELTACAST_CHECK_EQ(regions.size(), static_cast<std::size_t>(grid.count()));
+  std::vector<int> expected;
+  for (int rank = 0; rank < comm.size(); ++rank) {
+    for (int region : regions_of(owner, rank)) expected.push_back(region);
+  }
+  Image frame(grid.screen());
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    const Fragment& f = regions[i];
+    if (f.block != kCompositedBlock || f.region != expected[i] ||
+        !(f.image.rect() == grid.rect(f.region))) {
+      throw InternalError("gather: region " + std::to_string(f.region) + " arrived where region " +
+                          std::to_string(expected[i]) + " was expected");
+    }
+    const Rect& r = f.image.rect();
+    for (int y = r.y0; y < r.y1; ++y) {
+      for (int x = r.x0; x < r.x1; ++x) frame.at(x, y) = f.image.at(x, y);
+    }
+  }
+  return frame;
+}
+
+}  // namespace deltacast

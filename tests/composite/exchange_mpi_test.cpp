@@ -1,0 +1,315 @@
+// Redistribution, compositing and gather on every rank count ctest runs, against a naive serial
+// compositor; plus the MPI communicator's collectives and traffic counters. Every rank's verdict
+// is reduced: the process exits non-zero on every rank if any rank found a failure.
+#include <mpi.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "deltacast/compositing.h"
+#include "deltacast/exchange.h"
+#include "deltacast/gather.h"
+#include "deltacast/mpi_communicator.h"
+#include "deltacast/regions.h"
+
+namespace deltacast {
+namespace {
+
+class Verdict {
+ public:
+  explicit Verdict(int rank) : rank_(rank) {}
+  void expect(bool ok, const std::string& what) {
+    ++checks_;
+    if (ok) return;
+    ++failures_;
+    if (failures_ <= 20) std::fprintf(stderr, "rank %d: FAILED %s\n", rank_, what.c_str());
+  }
+  int failures() const { return failures_; }
+  int checks() const { return checks_; }
+
+ private:
+  int rank_;
+  int failures_ = 0, checks_ = 0;
+};
+
+// Deterministic in the seed alone (mt19937_64's output sequence is fixed by the standard; the
+// standard distributions are not, so values are made from raw outputs).
+class Random {
+ public:
+  explicit Random(std::uint64_t seed) : engine_(seed) {}
+  float unit() { return static_cast<float>(engine_() >> 40) / 16777216.0f; }
+  int in(int lo, int hi) {  // [lo, hi]
+    return lo + static_cast<int>(engine_() % static_cast<std::uint64_t>(hi - lo + 1));
+  }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+// The synthetic local image of `rank`: some empty, some running off the screen (clipped).
+LocalImage synthetic_image(int rank, int width_px, int height_px, std::uint64_t seed,
+                           double extent) {
+  Random rng(seed * 1000003u + static_cast<std::uint64_t>(rank));
+  LocalImage local{rank, Image{}};
+  if (rank % 5 == 3) return local;
+  const int w = std::max(1, static_cast<int>(extent * width_px * (0.5 + double{rng.unit()})));
+  const int h = std::max(1, static_cast<int>(extent * height_px * (0.5 + double{rng.unit()})));
+  const int x0 = rng.in(-w / 2, width_px - w / 2);
+  const int y0 = rng.in(-h / 2, height_px - h / 2);
+  const Rect rect = intersect(Rect{x0, y0, x0 + w, y0 + h}, Rect{0, 0, width_px, height_px});
+  local.image = Image(rect);
+  for (Rgba& p : local.image.pixels()) {
+    p.a = rng.unit();
+    p.r = rng.unit() * p.a;
+    p.g = rng.unit() * p.a;
+    p.b = rng.unit() * p.a;
+  }
+  return local;
+}
+
+// A shared random front-to-back order of the blocks: composite() must follow any order given.
+std::vector<int> synthetic_visibility_rank(int blocks, std::uint64_t seed) {
+  std::vector<int> order(static_cast<std::size_t>(blocks));
+  std::iota(order.begin(), order.end(), 0);
+  Random rng(seed + 77);
+  for (std::size_t i = order.size(); i > 1; --i) {
+    std::swap(order[i - 1], order[static_cast<std::size_t>(rng.in(0, static_cast<int>(i) - 1))]);
+  }
+  std::vector<int> rank(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    rank[static_cast<std::size_t>(order[i])] = static_cast<int>(i);
+  return rank;
+}
+
+struct Case {
+  int width_px, height_px, region_px;
+  Assignment assignment;
+  std::uint64_t seed;
+  std::string name() const {
+    std::ostringstream s;
+    s << width_px << "x" << height_px << " region " << region_px << " " << to_string(assignment)
+      << " seed " << seed;
+    return s.str();
+  }
+};
+
+bool same_fragments(const std::vector<Fragment>& a, const std::vector<Fragment>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].block != b[i].block || a[i].region != b[i].region ||
+        !(a[i].image.rect() == b[i].image.rect()) || a[i].image.pixels() != b[i].image.pixels()) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void check_case(Communicator& comm, const Case& c, Verdict& v) {
+  const int me = comm.rank(), n = comm.size();
+  const RegionGrid grid = make_region_grid(c.width_px, c.height_px, c.region_px);
+  const std::vector<int> owner = assign_regions(grid, n, c.assignment, c.seed);
+  const LocalImage mine = synthetic_image(me, c.width_px, c.height_px, c.seed, 0.4);
+  const std::vector<int> visibility = synthetic_visibility_rank(n, c.seed);
+
+  // Bytes this rank must send, counted from the rects over every region, not through the
+  // library's region enumeration.
+  std::vector<std::uint64_t> expected_to(static_cast<std::size_t>(n), 0);
+  std::uint64_t expected_pixels = 0, expected_local = 0;
+  for (int region = 0; region < grid.count(); ++region) {
+    const Rect r = intersect(mine.image.rect(), grid.rect(region));
+    if (r.empty()) continue;
+    const int o = owner[static_cast<std::size_t>(region)];
+    const std::uint64_t bytes = kFragmentHeaderBytes + 16u * static_cast<std::uint64_t>(r.area());
+    if (o == me) {
+      expected_local += bytes;
+    } else {
+      expected_to[static_cast<std::size_t>(o)] += bytes;
+      expected_pixels += static_cast<std::uint64_t>(r.area());
+    }
+  }
+  const std::uint64_t expected_bytes =
+      std::accumulate(expected_to.begin(), expected_to.end(), std::uint64_t{0});
+  const auto expected_messages = static_cast<std::uint64_t>(
+      std::count_if(expected_to.begin(), expected_to.end(), [](std::uint64_t b) { return b > 0; }));
+
+  std::vector<Fragment> first;
+  for (ExchangeMethod method : {ExchangeMethod::Alltoallv, ExchangeMethod::PointToPoint}) {
+    const std::string what = c.name() + " " + std::string(to_string(method));
+    ExchangeStats stats;
+    std::vector<Fragment> fragments = redistribute(comm, mine, grid, owner, method, &stats);
+    v.expect(stats.bytes_sent == expected_bytes,
+             what + ": bytes sent " + std::to_string(stats.bytes_sent) + " vs counted " +
+                 std::to_string(expected_bytes));
+    v.expect(stats.bytes_to == expected_to, what + ": per-destination bytes");
+    v.expect(stats.messages_sent == expected_messages, what + ": messages sent");
+    v.expect(stats.pixels_sent == expected_pixels, what + ": pixels sent");
+    v.expect(stats.bytes_kept_local == expected_local, what + ": bytes kept local");
+    if (method == ExchangeMethod::Alltoallv) {
+      first = std::move(fragments);
+    } else {
+      v.expect(same_fragments(first, fragments), what + ": fragments differ from alltoallv's");
+    }
+
+    const std::vector<Image> regions =
+        composite(method == ExchangeMethod::Alltoallv ? first : fragments, regions_of(owner, me),
+                  grid, visibility);
+    const Image frame = gather(comm, grid, owner, regions, 0);
+    if (me != 0) {
+      v.expect(frame.empty(), what + ": non-root gather result not empty");
+      continue;
+    }
+    // The oracle: every rank's image regenerated, blended per pixel front to back.
+    std::vector<int> order(static_cast<std::size_t>(n));
+    for (int b = 0; b < n; ++b)
+      order[static_cast<std::size_t>(visibility[static_cast<std::size_t>(b)])] = b;
+    Image oracle(grid.screen());
+    for (int b : order) {
+      const LocalImage other = synthetic_image(b, c.width_px, c.height_px, c.seed, 0.4);
+      const Rect& r = other.image.rect();
+      for (int y = r.y0; y < r.y1; ++y) {
+        for (int x = r.x0; x < r.x1; ++x)
+          oracle.at(x, y) = over(oracle.at(x, y), other.image.at(x, y));
+      }
+    }
+    v.expect(frame.rect() == grid.screen(), what + ": frame rect");
+    if (!(frame.rect() == grid.screen())) continue;
+    float worst = 0;
+    for (std::size_t i = 0; i < oracle.pixels().size(); ++i) {
+      const Rgba& p = frame.pixels()[i];
+      const Rgba& q = oracle.pixels()[i];
+      worst = std::max({worst, std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b),
+                        std::abs(p.a - q.a)});
+    }
+    v.expect(worst <= 1e-6f,
+             what + ": frame differs from the serial oracle by " + std::to_string(worst));
+  }
+}
+
+void check_communicator(Communicator& comm, Verdict& v) {
+  const int me = comm.rank(), n = comm.size();
+  const auto un = static_cast<std::uint64_t>(n);
+  v.expect(comm.allreduce(std::uint64_t(me), ReduceOp::Sum) == un * (un - 1) / 2, "allreduce sum");
+  v.expect(comm.allreduce(double(me) + 0.5, ReduceOp::Min) == 0.5, "allreduce min");
+  v.expect(comm.allreduce(double(me), ReduceOp::Max) == double(n - 1), "allreduce max");
+  v.expect(comm.all_agree(true), "all_agree(true)");
+  v.expect(!comm.all_agree(me != n - 1), "all_agree with one rank false");
+
+  comm.reset_counters();
+  const std::byte record[4] = {std::byte(me), std::byte(1), std::byte(2), std::byte(3)};
+  const std::vector<std::byte> all = comm.allgather(record);
+  bool ok = all.size() == 4u * un;
+  for (int r = 0; ok && r < n; ++r) ok = all[4u * static_cast<std::size_t>(r)] == std::byte(r);
+  v.expect(ok, "allgather");
+  v.expect(comm.counters().bytes_sent == 4 * (un - 1), "allgather bytes counted");
+  v.expect(comm.counters().messages_sent == un - 1, "allgather messages counted");
+  v.expect(comm.counters().bytes_to_self == 4, "allgather self bytes counted");
+
+  // gatherv: rank r sends r+1 bytes of value r.
+  std::vector<std::byte> part(static_cast<std::size_t>(me + 1), std::byte(me));
+  std::vector<std::size_t> counts;
+  for (int r = 0; r < n; ++r) counts.push_back(static_cast<std::size_t>(r + 1));
+  const std::vector<std::byte> gathered =
+      comm.gatherv(part, me == 0 ? counts : std::vector<std::size_t>{}, 0);
+  if (me == 0) {
+    std::vector<std::byte> expected;
+    for (int r = 0; r < n; ++r)
+      expected.insert(expected.end(), static_cast<std::size_t>(r + 1), std::byte(r));
+    v.expect(gathered == expected, "gatherv at root");
+  } else {
+    v.expect(gathered.empty(), "gatherv elsewhere");
+  }
+
+  std::byte value[3] = {std::byte(me), std::byte(me), std::byte(me)};
+  comm.broadcast(value, n - 1);
+  v.expect(value[0] == std::byte(n - 1) && value[2] == std::byte(n - 1), "broadcast");
+
+  // alltoallv: rank s sends (s + d) % 3 bytes of value s to rank d.
+  std::vector<std::size_t> send_counts, recv_counts;
+  std::vector<std::byte> send;
+  for (int d = 0; d < n; ++d) {
+    send_counts.push_back(static_cast<std::size_t>((me + d) % 3));
+    send.insert(send.end(), send_counts.back(), std::byte(me));
+    recv_counts.push_back(static_cast<std::size_t>((d + me) % 3));
+  }
+  const std::vector<std::byte> received = comm.alltoallv(send, send_counts, recv_counts);
+  std::vector<std::byte> expected;
+  for (int s = 0; s < n; ++s)
+    expected.insert(expected.end(), recv_counts[static_cast<std::size_t>(s)], std::byte(s));
+  v.expect(received == expected, "alltoallv");
+
+  // exchange around a ring, two messages to the right neighbour.
+  comm.reset_counters();
+  const int right = (me + 1) % n, left = (me + n - 1) % n;
+  const std::vector<std::byte> a(5, std::byte(me)), b(2, std::byte(me + 100));
+  const SendBuffer sends[] = {{right, a}, {right, b}};
+  const ReceiveSpec receives[] = {{left, 5}, {left, 2}};
+  const auto got = comm.exchange(sends, receives);
+  v.expect(got.size() == 2 && got[0] == std::vector<std::byte>(5, std::byte(left)) &&
+               got[1] == std::vector<std::byte>(2, std::byte(left + 100)),
+           "exchange ring");
+  const bool alone = n == 1;
+  v.expect(comm.counters().bytes_sent == (alone ? 0u : 7u), "exchange bytes counted");
+  v.expect(comm.counters().bytes_to_self == (alone ? 7u : 0u), "exchange self bytes counted");
+  v.expect(comm.counters().bytes_to[static_cast<std::size_t>(right)] == 7, "exchange bytes_to");
+}
+
+int run() {
+  const std::unique_ptr<Communicator> comm = make_mpi_communicator();
+  Verdict v(comm->rank());
+  check_communicator(*comm, v);
+  std::vector<Case> cases;
+  std::uint64_t seed = 1;
+  for (const auto& [w, h] : {std::pair{64, 48}, std::pair{61, 37}}) {
+    for (int px : {1, 5, 16, 100}) {
+      for (Assignment a : {Assignment::Interleaved, Assignment::Random, Assignment::Contiguous}) {
+        cases.push_back(Case{w, h, px, a, seed++});
+      }
+    }
+  }
+  for (const Case& c : cases) check_case(*comm, c, v);
+
+  // A frame of zero pixels (the paper's redistribution-only test program) moves the same bytes.
+  {
+    const RegionGrid grid{64, 64, 8};
+    const auto owner = assign_regions(grid, comm->size(), Assignment::Random, 5);
+    LocalImage zeros = synthetic_image(comm->rank(), 64, 64, 5, 0.4);
+    LocalImage real = zeros;
+    for (Rgba& p : zeros.image.pixels()) p = Rgba{};
+    ExchangeStats s0, s1;
+    redistribute(*comm, zeros, grid, owner, ExchangeMethod::PointToPoint, &s0);
+    redistribute(*comm, real, grid, owner, ExchangeMethod::PointToPoint, &s1);
+    v.expect(s0.bytes_sent == s1.bytes_sent && s0.bytes_to == s1.bytes_to,
+             "zero-pixel redistribution moves the same bytes");
+  }
+
+  int failed = v.failures() > 0 ? 1 : 0;
+  int any_failed = 0;
+  MPI_Allreduce(&failed, &any_failed, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (comm->rank() == 0) {
+    std::printf("exchange_mpi_test: %d ranks, %d checks on rank 0, %s\n", comm->size(), v.checks(),
+                any_failed ? "FAILED" : "passed");
+  }
+  return any_failed;
+}
+
+}  // namespace
+}  // namespace deltacast
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int code = 1;
+  try {
+    code = deltacast::run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "exchange_mpi_test: %s\n", e.what());
+    MPI_Abort(MPI_COMM_WORLD, 2);
+  }
+  MPI_Finalize();
+  return code;
+}
