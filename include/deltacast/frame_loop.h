@@ -1,0 +1,74 @@
+// The frame loop of one rank: the pipeline of DESIGN.md "Pipeline of one frame".
+//
+// Collective: every rank calls run_frames() with the same options. Rank `kRoot` assembles each
+// frame, writes the images and the report and prints the per-frame table to `out`.
+#pragma once
+
+#include <ostream>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "deltacast/block_decomposition.h"
+#include "deltacast/communicator.h"
+#include "deltacast/frame_stats.h"
+#include "deltacast/grid.h"
+#include "deltacast/options.h"
+#include "deltacast/regions.h"
+#include "deltacast/voxel_block.h"
+
+namespace deltacast {
+
+inline constexpr int kRoot = 0;
+
+// The camera of the options with its defaults filled in for this volume: look-at at the box's
+// centre and an oblique eye from which the whole box fits the view.
+CameraSpec resolve_camera(const Options& options, const GridInfo& grid);
+
+// The block slab index of a world position along each axis (-1 before the first slab, counts
+// after the last), for visibility ordering.
+glm::ivec3 eye_slab(const BlockGrid& blocks, const GridInfo& grid, const glm::vec3& world);
+
+// What one rank holds of the volume.
+struct RankScene {
+  GridInfo grid;
+  BlockGrid blocks;
+  Box3i owned;
+  VoxelBlock voxels;  // owned plus ghosts; empty in redistribution-only runs
+};
+
+// Generates (analytic volumes) only this rank's block and its ghost voxels.
+RankScene build_scene(const Options& options, int rank, int ranks);
+
+struct FrameResult {
+  Image frame;  // the whole screen at the root, empty elsewhere (and in redistribution-only runs)
+  RankFrameRecord record;
+  std::vector<std::uint64_t> bytes_to;  // redistribution bytes to each rank
+};
+
+// One rank's share of the pipeline, set up once for a run.
+class FramePipeline {
+ public:
+  FramePipeline(Communicator& comm, const Options& options);
+
+  const RankScene& scene() const { return scene_; }
+  const CameraSpec& start_camera() const { return start_; }
+  const RegionGrid& regions() const { return regions_; }
+
+  // Collective: render, redistribute, composite and gather one frame.
+  FrameResult render(const Camera& camera);
+
+ private:
+  Communicator& comm_;
+  const Options& options_;
+  RankScene scene_;
+  CameraSpec start_;
+  RegionGrid regions_;
+  std::vector<int> owner_;
+  std::vector<int> mine_;
+};
+
+// Renders every frame; returns the reports at the root (empty elsewhere).
+std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, std::ostream& out);
+
+}  // namespace deltacast

@@ -1,0 +1,81 @@
+// Everything a user can say on the command line, parsed and checked.
+//
+// parse_options() is a pure function of argv: every rank parses the same arguments and so reaches
+// the same verdict, and a UserError needs no communication to be agreed on. Checks that need the
+// rank count (--blocks against N, more ranks than voxels) are made by validate_for_ranks().
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "deltacast/camera.h"
+#include "deltacast/exchange.h"
+#include "deltacast/mesh.h"
+#include "deltacast/network_model.h"
+#include "deltacast/ray_caster.h"
+#include "deltacast/regions.h"
+
+namespace deltacast {
+
+enum class ExrPixelType { Half, Float };
+enum class ReportFormat { Json, Csv };
+// Which clock prices the network phases of the emulated frame time.
+enum class NetworkTime { Auto, Measured, Routed };
+
+struct Options {
+  // Data
+  std::string volume = "gaussian:128";
+  glm::ivec3 dims{128};
+  std::string sources_path;  // empty: the built-in sources
+  // Decomposition
+  std::optional<glm::ivec3> blocks;
+  // Camera: eye/look-at default to a view of the whole volume box when not given.
+  CameraSpec camera;
+  bool eye_given = false, look_at_given = false;
+  int frames = 1;
+  float orbit_deg = 0.0f;
+  // Rendering
+  RenderSettings render;
+  std::string tf_path;
+  // Redistribution
+  int region_px = 16;
+  Assignment assignment = Assignment::Random;
+  std::uint64_t seed = 1;
+  ExchangeMethod exchange = ExchangeMethod::Alltoallv;
+  bool redistribution_only = false;
+  // Virtual Delta
+  std::string mesh_text = "auto";
+  Topology topology = Topology::Mesh;
+  MachineParams machine;
+  NetworkTime network_time = NetworkTime::Auto;
+  // Output
+  std::string output = "out/frame.exr";
+  bool no_output = false;
+  std::string png;
+  ExrPixelType exr_type = ExrPixelType::Half;
+  std::string report_path;
+  ReportFormat report_format = ReportFormat::Json;
+  bool quiet = false;
+};
+
+struct ParseResult {
+  Options options;
+  bool exit_now = false;  // --help or --version: print `message` and exit 0
+  std::string message;
+};
+
+// Throws UserError with one line for unknown options and bad values.
+ParseResult parse_options(int argc, const char* const* argv);
+
+// Checks that depend on the number of ranks; throws UserError.
+void validate_for_ranks(const Options& options, int ranks);
+
+// The output file of frame `frame` of `frames`: the --output path itself for one frame, its %d or
+// %0Nd pattern filled in, or "name.NNNN.exr" when several frames share a plain path.
+std::string frame_path(const std::string& pattern, int frame, int frames);
+
+}  // namespace deltacast

@@ -1,0 +1,232 @@
+#include "deltacast/frame_loop.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "deltacast/compositing.h"
+#include "deltacast/exchange.h"
+#include "deltacast/gather.h"
+#include "deltacast/gaussian_field.h"
+#include "deltacast/image_io.h"
+#include "deltacast/ray_caster.h"
+#include "deltacast/regions.h"
+#include "deltacast/report.h"
+#include "deltacast/visibility.h"
+#include "deltacast/voxel_block.h"
+
+namespace deltacast {
+
+CameraSpec resolve_camera(const Options& options, const GridInfo& grid) {
+  CameraSpec c = options.camera;
+  const Box3f box = grid.world_box();
+  const glm::vec3 centre = 0.5f * (box.lo + box.hi);
+  const float radius = 0.5f * glm::length(box.hi - box.lo);
+  if (!options.look_at_given) c.look_at = centre;
+  if (!options.eye_given) {
+    const glm::vec3 dir = glm::normalize(glm::vec3(0.55f, 0.45f, 1.0f));
+    const float half =
+        c.orthographic ? 0.5f * c.ortho_height : std::sin(0.5f * glm::radians(c.fovy_deg));
+    const float distance = c.orthographic ? 3.0f * radius : 1.02f * radius / half;
+    c.eye = c.look_at + distance * dir;
+  }
+  return c;
+}
+
+glm::ivec3 eye_slab(const BlockGrid& blocks, const GridInfo& grid, const glm::vec3& world) {
+  glm::ivec3 slab(0);
+  const glm::vec3 w = (world - grid.origin) / grid.spacing;  // lattice-plane coordinates
+  for (int a = 0; a < 3; ++a) {
+    const int count = blocks.counts[a];
+    if (w[a] < 0.0f) {
+      slab[a] = -1;
+      continue;
+    }
+    int i = 0;
+    while (i < count && static_cast<float>(block_begin(blocks.dims[a], count, i + 1)) <= w[a]) ++i;
+    slab[a] = i;  // == count past the last slab
+  }
+  return slab;
+}
+
+namespace {
+
+template <class T>
+std::span<const std::byte> bytes_of(const std::vector<T>& v) {
+  return std::as_bytes(std::span<const T>(v));
+}
+
+Attributes frame_attributes(const Options& o, const CameraSpec& c, int frame, int ranks) {
+  const auto vec = [](const glm::vec3& v) {
+    return std::to_string(v.x) + "," + std::to_string(v.y) + "," + std::to_string(v.z);
+  };
+  return {{"deltacast:volume", o.volume},
+          {"deltacast:mode", o.render.mode == RenderMode::Iso ? "iso" : "dvr"},
+          {"deltacast:eye", vec(c.eye)},
+          {"deltacast:look_at", vec(c.look_at)},
+          {"deltacast:up", vec(c.up)},
+          {"deltacast:projection", c.orthographic
+                                       ? "orthographic height " + std::to_string(c.ortho_height)
+                                       : "perspective fovy " + std::to_string(c.fovy_deg)},
+          {"deltacast:step_vox", std::to_string(o.render.step_vox)},
+          {"deltacast:art", std::to_string(o.render.art_threshold)},
+          {"deltacast:iso", std::to_string(o.render.iso.value)},
+          {"deltacast:ranks", std::to_string(ranks)},
+          {"deltacast:frame", std::to_string(frame)}};
+}
+
+bool use_measured_network(const Options& o, int ranks) {
+  switch (o.network_time) {
+    case NetworkTime::Measured:
+      return true;
+    case NetworkTime::Routed:
+      return false;
+    case NetworkTime::Auto:
+      break;
+  }
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  return static_cast<unsigned>(ranks) <= cores;
+}
+
+}  // namespace
+
+RankScene build_scene(const Options& options, int rank, int ranks) {
+  RankScene s;
+  s.grid = unit_cube_grid(options.dims);
+  s.blocks =
+      make_block_grid(options.dims, options.blocks.value_or(near_cubic_factorization(ranks)));
+  s.owned = s.blocks.owned(rank);
+  if (!options.redistribution_only) {
+    const GaussianField field = options.sources_path.empty()
+                                    ? default_gaussian_field()
+                                    : load_gaussian_sources(options.sources_path);
+    const Box3i stored = s.blocks.stored(rank, ghost_voxels(options.render));
+    s.voxels = VoxelBlock(s.grid, stored, sample_field(field, s.grid, stored));
+  }
+  return s;
+}
+
+FramePipeline::FramePipeline(Communicator& comm, const Options& options)
+    : comm_(comm),
+      options_(options),
+      scene_(build_scene(options, comm.rank(), comm.size())),
+      start_(resolve_camera(options, scene_.grid)),
+      regions_(make_region_grid(start_.width_px, start_.height_px, options.region_px)),
+      owner_(assign_regions(regions_, comm.size(), options.assignment, options.seed)),
+      mine_(regions_of(owner_, comm.rank())) {}
+
+FrameResult FramePipeline::render(const Camera& camera) {
+  FrameResult result;
+  RankFrameRecord& rec = result.record;
+  comm_.barrier();
+  const PhaseClock frame_clock;
+
+  // Render (or, for the Sec. 5 test program, only the bounding rectangle).
+  LocalImage local;
+  local.block = comm_.rank();
+  RenderStats render_stats;
+  {
+    const PhaseClock clock;
+    if (options_.redistribution_only) {
+      local.image = Image(camera.bounding_rect(owned_world_box(scene_.grid, scene_.owned)));
+    } else {
+      local.image =
+          render_block(camera, scene_.voxels, scene_.owned, options_.render, &render_stats);
+    }
+    rec.phase[static_cast<int>(Phase::Render)] = clock.elapsed();
+  }
+  rec.local_image_px = static_cast<std::uint64_t>(local.image.rect().area());
+  rec.rays = render_stats.rays;
+  rec.samples = render_stats.samples;
+
+  // Redistribute. The barrier keeps the slowest renderer out of the exchange's time.
+  comm_.barrier();
+  ExchangeStats xs;
+  std::vector<Fragment> fragments;
+  {
+    const PhaseClock clock;
+    fragments = redistribute(comm_, local, regions_, owner_, options_.exchange, &xs);
+    rec.phase[static_cast<int>(Phase::Redistribute)] = clock.elapsed();
+  }
+  rec.bytes_sent = xs.bytes_sent;
+  rec.messages_sent = xs.messages_sent;
+  rec.pixels_sent = xs.pixels_sent;
+  rec.fragments_sent = xs.fragments_sent;
+  rec.bytes_kept_local = xs.bytes_kept_local;
+  result.bytes_to = xs.bytes_to;
+  result.bytes_to.resize(static_cast<std::size_t>(comm_.size()), 0);
+
+  if (!options_.redistribution_only) {
+    std::vector<Image> composited;
+    {
+      const PhaseClock clock;
+      const glm::ivec3 eye_block = clamp_eye_block(
+          eye_slab(scene_.blocks, scene_.grid, camera.ordering_eye(scene_.grid.world_box())),
+          scene_.blocks.counts);
+      const std::vector<int> order = visibility_order(scene_.blocks.counts, eye_block);
+      composited = composite(fragments, mine_, regions_, visibility_rank(order));
+      rec.phase[static_cast<int>(Phase::Composite)] = clock.elapsed();
+    }
+    comm_.barrier();
+    const std::uint64_t before = comm_.counters().bytes_sent;
+    const PhaseClock clock;
+    result.frame = gather(comm_, regions_, owner_, composited, kRoot);
+    rec.phase[static_cast<int>(Phase::Gather)] = clock.elapsed();
+    rec.gather_bytes = comm_.counters().bytes_sent - before;
+  }
+  rec.frame_wall_s = frame_clock.elapsed().wall_s;
+  return result;
+}
+
+std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, std::ostream& out) {
+  const int rank = comm.rank();
+  const int ranks = comm.size();
+  const bool root = rank == kRoot;
+  FramePipeline pipeline(comm, options);
+  const MeshShape mesh = parse_mesh_shape(options.mesh_text, ranks, options.topology);
+  const bool measured = use_measured_network(options, ranks);
+
+  std::vector<FrameReport> reports;
+  if (root && !options.quiet) {
+    print_run_header(out, options, pipeline.scene().blocks, mesh, measured, ranks);
+  }
+  for (int frame = 0; frame < options.frames; ++frame) {
+    const Camera camera(orbit(pipeline.start_camera(), frame, options.orbit_deg));
+    const FrameResult result = pipeline.render(camera);
+    const RankFrameRecord& rec = result.record;
+    const Image& frame_image = result.frame;
+
+    // Measurements to the root.
+    std::vector<std::size_t> record_sizes(static_cast<std::size_t>(ranks), sizeof rec);
+    std::vector<std::byte> own_record(sizeof rec);
+    std::memcpy(own_record.data(), &rec, sizeof rec);
+    const std::vector<std::byte> all_records = comm.gatherv(own_record, record_sizes, kRoot);
+    const std::vector<std::uint64_t>& row = result.bytes_to;
+    std::vector<std::size_t> row_sizes(static_cast<std::size_t>(ranks),
+                                       row.size() * sizeof(std::uint64_t));
+    const std::vector<std::byte> all_rows = comm.gatherv(bytes_of(row), row_sizes, kRoot);
+
+    if (root) {
+      std::vector<RankFrameRecord> records(static_cast<std::size_t>(ranks));
+      std::memcpy(records.data(), all_records.data(), all_records.size());
+      std::vector<std::uint64_t> traffic(static_cast<std::size_t>(ranks) *
+                                         static_cast<std::size_t>(ranks));
+      std::memcpy(traffic.data(), all_rows.data(), all_rows.size());
+      reports.push_back(reduce_frame(frame, records, traffic, mesh, options.machine, measured));
+      if (!options.quiet) print_frame_row(out, reports.back(), frame == 0);
+      if (!options.redistribution_only && !options.no_output) {
+        const std::string path = frame_path(options.output, frame, options.frames);
+        write_exr(path, frame_image, options.exr_type,
+                  frame_attributes(options, camera.spec(), frame, ranks));
+        if (!options.png.empty())
+          write_png(frame_path(options.png, frame, options.frames), frame_image);
+      }
+    }
+  }
+  if (root && !options.quiet) print_summary(out, reports, measured);
+  if (root && !options.report_path.empty()) write_report(options, reports, mesh);
+  return reports;
+}
+
+}  // namespace deltacast

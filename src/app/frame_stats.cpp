@@ -1,0 +1,86 @@
+#include "deltacast/frame_stats.h"
+
+#include <algorithm>
+
+#include "deltacast/check.h"
+
+namespace deltacast {
+
+const char* phase_name(Phase phase) {
+  switch (phase) {
+    case Phase::Render:
+      return "render";
+    case Phase::Redistribute:
+      return "redistribute";
+    case Phase::Composite:
+      return "composite";
+    case Phase::Gather:
+      return "gather";
+  }
+  return "?";
+}
+
+const char* source_name(RedistributionSource source) {
+  return source == RedistributionSource::Measured ? "measured" : "routed";
+}
+
+namespace {
+
+template <class F>
+Spread spread(const std::vector<RankFrameRecord>& records, F value) {
+  Spread s{value(records.front()), 0.0, value(records.front())};
+  for (const RankFrameRecord& r : records) {
+    const double v = value(r);
+    s.min = std::min(s.min, v);
+    s.max = std::max(s.max, v);
+    s.mean += v;
+  }
+  s.mean /= static_cast<double>(records.size());
+  return s;
+}
+
+}  // namespace
+
+FrameReport reduce_frame(int frame, const std::vector<RankFrameRecord>& records,
+                         const std::vector<std::uint64_t>& traffic, const MeshShape& mesh,
+                         const MachineParams& machine, bool measured) {
+  DELTACAST_CHECK(!records.empty());
+  const auto n = records.size();
+  DELTACAST_CHECK_EQ(traffic.size(), n * n);
+  FrameReport f;
+  f.frame = frame;
+  f.ranks = static_cast<int>(n);
+  for (int p = 0; p < kPhaseCount; ++p) {
+    f.cpu_s[p] = spread(records, [p](const RankFrameRecord& r) { return r.phase[p].cpu_s; });
+    f.wall_s[p] = spread(records, [p](const RankFrameRecord& r) { return r.phase[p].wall_s; });
+  }
+  std::vector<std::uint64_t> gather_traffic(n * n, 0);
+  for (std::size_t r = 0; r < n; ++r) {
+    const RankFrameRecord& rec = records[r];
+    f.frame_wall_s = std::max(f.frame_wall_s, rec.frame_wall_s);
+    f.bytes_sent += rec.bytes_sent;
+    f.messages_sent += rec.messages_sent;
+    f.pixels_sent += rec.pixels_sent;
+    f.fragments_sent += rec.fragments_sent;
+    f.bytes_kept_local += rec.bytes_kept_local;
+    f.local_image_px += rec.local_image_px;
+    f.rays += rec.rays;
+    f.samples += rec.samples;
+    f.gather_bytes += rec.gather_bytes;
+    if (r != 0) gather_traffic[r * n] = rec.gather_bytes;
+  }
+  const int ranks = static_cast<int>(n);
+  f.redistribution = predict_redistribution(mesh, traffic, ranks, machine);
+  f.gather = predict_redistribution(mesh, gather_traffic, ranks, machine);
+  f.source = measured ? RedistributionSource::Measured : RedistributionSource::Routed;
+  const auto render = static_cast<int>(Phase::Render);
+  const auto redistribute = static_cast<int>(Phase::Redistribute);
+  const auto composite = static_cast<int>(Phase::Composite);
+  const auto gather = static_cast<int>(Phase::Gather);
+  const double network = measured ? f.wall_s[redistribute].max + f.wall_s[gather].max
+                                  : f.redistribution.routed_s + f.gather.routed_s;
+  f.emulated_s = f.cpu_s[render].max + network + f.cpu_s[composite].max;
+  return f;
+}
+
+}  // namespace deltacast

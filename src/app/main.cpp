@@ -1,0 +1,82 @@
+// deltacast: every MPI rank is one node of a virtual Touchstone-Delta-style multicomputer.
+#include <mpi.h>
+
+#include <cstddef>
+#include <exception>
+#include <iostream>
+#include <span>
+
+#include "deltacast/check.h"
+#include "deltacast/frame_loop.h"
+#include "deltacast/image_io.h"
+#include "deltacast/mpi_communicator.h"
+#include "deltacast/options.h"
+
+namespace {
+
+// Checks every rank can make before any work: the options, the decomposition, the output paths.
+// Returns the parsed options, or an exit code when the run should end here.
+int prepare(deltacast::Communicator& comm, int argc, char** argv, deltacast::Options* options) {
+  using namespace deltacast;
+  bool ok = true;
+  bool exit_now = false;
+  std::string message;
+  try {
+    ParseResult parsed = parse_options(argc, argv);
+    exit_now = parsed.exit_now;
+    message = parsed.message;
+    *options = std::move(parsed.options);
+    if (!exit_now) {
+      validate_for_ranks(*options, comm.size());
+      if (comm.rank() == kRoot) {
+        if (!options->no_output && !options->redistribution_only) {
+          prepare_output_path(frame_path(options->output, 0, options->frames), "--output");
+          if (!options->png.empty()) {
+            prepare_output_path(frame_path(options->png, 0, options->frames), "--png");
+          }
+        }
+        if (!options->report_path.empty()) prepare_output_path(options->report_path, "--report");
+      }
+    }
+  } catch (const UserError& e) {
+    ok = false;
+    message = e.what();
+  }
+  // Parsing is the same on every rank, so rank 0 speaks for all; a rank that alone failed (its
+  // own output check, say) speaks for itself.
+  std::byte root_ok{static_cast<unsigned char>(ok ? 1 : 0)};
+  comm.broadcast(std::span<std::byte>(&root_ok, 1), kRoot);
+  if (!comm.all_agree(ok)) {
+    if (!ok && (comm.rank() == kRoot || root_ok == std::byte{1})) {
+      std::cerr << "deltacast: error: " << message << "\n";
+    }
+    return 2;
+  }
+  if (exit_now) {
+    if (comm.rank() == kRoot) std::cout << message << "\n";
+    return 0;
+  }
+  return -1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int code = 0;
+  try {
+    auto comm = deltacast::make_mpi_communicator();
+    deltacast::Options options;
+    code = prepare(*comm, argc, argv, &options);
+    if (code < 0) {
+      deltacast::run_frames(*comm, options, std::cout);
+      code = 0;
+    }
+  } catch (const std::exception& e) {
+    // A failure on one rank mid-frame: the others may be waiting in a collective, so end the job.
+    std::cerr << "deltacast: error: " << e.what() << "\n";
+    MPI_Abort(MPI_COMM_WORLD, 3);
+  }
+  MPI_Finalize();
+  return code;
+}

@@ -1,0 +1,387 @@
+#include "deltacast/options.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "deltacast/block_decomposition.h"
+#include "deltacast/check.h"
+#include "deltacast/volume_spec.h"
+
+namespace deltacast {
+
+namespace {
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  while (std::getline(in, part, sep)) parts.push_back(part);
+  if (!text.empty() && text.back() == sep) parts.emplace_back();
+  return parts;
+}
+
+bool parse_float(const std::string& text, float* out) {
+  if (text.empty()) return false;
+  std::size_t used = 0;
+  try {
+    *out = std::stof(text, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == text.size() && std::isfinite(*out);
+}
+
+bool parse_int(const std::string& text, int* out) {
+  if (text.empty()) return false;
+  std::size_t used = 0;
+  try {
+    *out = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == text.size();
+}
+
+glm::vec3 parse_vec3(const std::string& text, const std::string& option) {
+  const auto parts = split(text, ',');
+  glm::vec3 v(0.0f);
+  if (parts.size() == 3 && parse_float(parts[0], &v.x) && parse_float(parts[1], &v.y) &&
+      parse_float(parts[2], &v.z)) {
+    return v;
+  }
+  throw UserError(option + " " + text + " is not three numbers: give X,Y,Z such as 0.5,0.5,3");
+}
+
+glm::ivec3 parse_ivec3(const std::string& text, const std::string& option, char sep,
+                       const std::string& example) {
+  const auto parts = split(text, sep);
+  glm::ivec3 v(0);
+  if (parts.size() == 3 && parse_int(parts[0], &v.x) && parse_int(parts[1], &v.y) &&
+      parse_int(parts[2], &v.z)) {
+    return v;
+  }
+  throw UserError(option + " " + text + " is not three whole numbers: give them as " + example);
+}
+
+void parse_image_size(const std::string& text, CameraSpec* camera) {
+  const auto parts = split(text, 'x');
+  int w = 0, h = 0;
+  if (parts.size() != 2 || !parse_int(parts[0], &w) || !parse_int(parts[1], &h)) {
+    throw UserError("--image " + text + " is not WIDTHxHEIGHT: give it as 256x256");
+  }
+  if (w < 1 || h < 1 || w > 32768 || h > 32768) {
+    throw UserError("--image " + text + " is out of range: width and height must be 1 to 32768");
+  }
+  camera->width_px = w;
+  camera->height_px = h;
+}
+
+template <class E>
+E parse_choice(const std::string& text, const std::string& option,
+               const std::vector<std::pair<std::string, E>>& choices) {
+  std::string accepted;
+  for (const auto& [name, value] : choices) {
+    if (name == text) return value;
+    accepted += (accepted.empty() ? "" : "|") + name;
+  }
+  throw UserError(option + " " + text + " is not known: give one of " + accepted);
+}
+
+void require(bool ok, const std::string& option, const std::string& value,
+             const std::string& accepted) {
+  if (!ok) throw UserError(option + " " + value + " is out of range: " + accepted);
+}
+
+std::string str(float v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+ParseResult parse_options(int argc, const char* const* argv) {
+  ParseResult result;
+  Options& o = result.options;
+  CLI::App app{
+      "deltacast: object-partition volume ray casting on a virtual Touchstone-Delta-style\n"
+      "multicomputer. Run it as: mpirun -np N deltacast [options]"};
+  app.get_formatter()->column_width(34);
+
+  std::string eye, look_at, up = "0,1,0", blocks, image = "256x256", mode = "iso";
+  std::string assign = "random", exchange = "alltoallv", topology = "mesh", exr_type = "half";
+  std::string surface_colour = "0.95,0.80,0.55";
+  float ortho = 0.0f;
+  bool version = false;
+  std::string art = "0.98";
+
+  app.add_option("--volume", o.volume,
+                 "gaussian | gaussian:SIZE | gaussian:XxYxZ (the paper's analytic test data, "
+                 "SIZE^3 or X*Y*Z voxels over the unit cube)")
+      ->capture_default_str();
+  app.add_option("--sources", o.sources_path,
+                 "JSON file of Gaussian point and line sources replacing the built-in set");
+  app.add_option("--blocks", blocks, "BX,BY,BZ blocks, product = ranks (default: near-cubic)");
+  app.add_option("--image", image, "image size WxH in pixels")->capture_default_str();
+  app.add_option("--eye", eye, "camera position X,Y,Z (default: an oblique view of the volume)");
+  app.add_option("--look-at", look_at, "point at the image centre X,Y,Z (default: volume centre)");
+  app.add_option("--up", up, "up vector X,Y,Z")->capture_default_str();
+  app.add_option("--fovy", o.camera.fovy_deg, "vertical field of view in degrees (perspective)")
+      ->capture_default_str();
+  app.add_option("--ortho", ortho,
+                 "orthographic camera with this view height in world units instead");
+  app.add_option("--frames", o.frames, "number of frames")->capture_default_str();
+  app.add_option("--orbit", o.orbit_deg,
+                 "degrees the camera orbits the look-at point (about --up) per frame")
+      ->capture_default_str();
+  app.add_option("--mode", mode, "iso (isosurface) | dvr (direct volume rendering)")
+      ->capture_default_str();
+  app.add_option("--iso", o.render.iso.value, "isovalue (iso mode)")->capture_default_str();
+  app.add_option("--surface-colour", surface_colour, "isosurface colour R,G,B in [0,1]")
+      ->capture_default_str();
+  app.add_option("--surface-opacity", o.render.iso.opacity,
+                 "isosurface opacity in (0,1]; below 1 the surfaces behind show through")
+      ->capture_default_str();
+  app.add_option("--ambient", o.render.iso.ambient, "Blinn-Phong ambient weight")
+      ->capture_default_str();
+  app.add_option("--diffuse", o.render.iso.diffuse, "Blinn-Phong diffuse weight")
+      ->capture_default_str();
+  app.add_option("--specular", o.render.iso.specular, "Blinn-Phong specular weight")
+      ->capture_default_str();
+  app.add_option("--shininess", o.render.iso.shininess, "Blinn-Phong specular exponent")
+      ->capture_default_str();
+  app.add_option("--tf", o.tf_path,
+                 "transfer function file for dvr mode (lines 'value r g b opacity'; see README)");
+  app.add_option("--opacity-unit", o.render.opacity_unit,
+                 "world distance the transfer function's opacity refers to (default: largest "
+                 "volume extent / 128)");
+  app.add_option("--step", o.render.step_vox, "sample step along rays in voxels")
+      ->capture_default_str();
+  app.add_option("--art", art,
+                 "adaptive ray termination: stop a ray at this opacity; 1 = off (exact)")
+      ->capture_default_str();
+  app.add_option("--region", o.region_px, "side of the square compositing regions in pixels")
+      ->capture_default_str();
+  app.add_option("--assign", assign,
+                 "region assignment: random (the paper's random interleaving) | interleaved "
+                 "(round robin) | contiguous")
+      ->capture_default_str();
+  app.add_option("--seed", o.seed, "seed of the random region assignment")->capture_default_str();
+  app.add_option("--exchange", exchange,
+                 "redistribution transport: alltoallv | p2p (non-blocking point-to-point)")
+      ->capture_default_str();
+  app.add_flag("--redistribution-only", o.redistribution_only,
+               "the paper's Sec. 5 test program: exchange the bounding rectangles' pixels "
+               "without rendering or compositing");
+  app.add_option("--mesh", o.mesh_text,
+                 "virtual mesh: auto (smallest near-square) | RxC | AxBxC (mesh3d)")
+      ->capture_default_str();
+  app.add_option("--topology", topology, "mesh | torus | mesh3d")->capture_default_str();
+  double link_mbps = o.machine.link_bytes_per_s / 1e6;
+  double hop_us = o.machine.hop_latency_s * 1e6;
+  double overhead_us = o.machine.message_overhead_s * 1e6;
+  app.add_option("--link-mbps", link_mbps, "link bandwidth c of the modelled network in MB/s")
+      ->capture_default_str();
+  app.add_option("--hop-latency-us", hop_us, "per-hop routing latency in microseconds")
+      ->capture_default_str();
+  app.add_option("--message-overhead-us", overhead_us,
+                 "software overhead per message send in microseconds")
+      ->capture_default_str();
+  std::string network_time = "auto";
+  app.add_option("--network-time", network_time,
+                 "network phases of the emulated frame time: measured (wall clock; needs a core "
+                 "per rank) | routed (the mesh model's prediction) | auto (measured when there "
+                 "are at least as many cores as ranks)")
+      ->capture_default_str();
+  app.add_option("--output", o.output,
+                 "EXR file; with several frames a %d or %04d pattern, or NAME.NNNN.exr is used")
+      ->capture_default_str();
+  app.add_flag("--no-output", o.no_output, "write no EXR (for timing runs)");
+  app.add_option("--png", o.png, "also write a PNG preview (sRGB, over black)");
+  app.add_option("--exr-type", exr_type, "EXR pixel type: half | float")->capture_default_str();
+  app.add_option("--report", o.report_path, "per-frame report file: NAME.json or NAME.csv");
+  app.add_flag("--quiet", o.quiet, "print nothing but errors");
+  app.add_flag("--version", version, "print the version and exit");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    result.exit_now = true;
+    result.message = app.help();
+    return result;
+  } catch (const CLI::ParseError& e) {
+    std::string what = e.what();
+    throw UserError(what + " (see deltacast --help)");
+  }
+  if (version) {
+    result.exit_now = true;
+    result.message = "deltacast 0.1.0";
+    return result;
+  }
+  o.machine.link_bytes_per_s = link_mbps * 1e6;
+  o.machine.hop_latency_s = hop_us * 1e-6;
+  o.machine.message_overhead_s = overhead_us * 1e-6;
+
+  if (!names_gaussian_volume(o.volume)) {
+    throw UserError("--volume " + o.volume +
+                    " is not known: give gaussian, gaussian:SIZE or gaussian:XxYxZ");
+  }
+  o.dims = parse_gaussian_spec(o.volume).dims;
+  if (!blocks.empty()) o.blocks = parse_ivec3(blocks, "--blocks", ',', "BX,BY,BZ such as 2,2,2");
+  parse_image_size(image, &o.camera);
+  if (!eye.empty()) {
+    o.camera.eye = parse_vec3(eye, "--eye");
+    o.eye_given = true;
+  }
+  if (!look_at.empty()) {
+    o.camera.look_at = parse_vec3(look_at, "--look-at");
+    o.look_at_given = true;
+  }
+  o.camera.up = parse_vec3(up, "--up");
+  if (app.count("--ortho") > 0) {
+    require(ortho > 0.0f && std::isfinite(ortho), "--ortho", str(ortho),
+            "give a positive view height in world units");
+    o.camera.orthographic = true;
+    o.camera.ortho_height = ortho;
+  }
+  require(o.camera.fovy_deg > 0.0f && o.camera.fovy_deg < 180.0f, "--fovy", str(o.camera.fovy_deg),
+          "give degrees in (0, 180)");
+  require(o.frames >= 1, "--frames", std::to_string(o.frames), "give at least 1 frame");
+  require(std::isfinite(o.orbit_deg), "--orbit", str(o.orbit_deg), "give degrees per frame");
+
+  o.render.mode = parse_choice<RenderMode>(mode, "--mode",
+                                           {{"iso", RenderMode::Iso}, {"dvr", RenderMode::Dvr}});
+  require(std::isfinite(o.render.iso.value), "--iso", str(o.render.iso.value), "give a number");
+  const glm::vec3 colour = parse_vec3(surface_colour, "--surface-colour");
+  for (int c = 0; c < 3; ++c) {
+    require(colour[c] >= 0.0f && colour[c] <= 1.0f, "--surface-colour", surface_colour,
+            "each channel must be in [0, 1]");
+  }
+  o.render.iso.colour = colour;
+  require(o.render.iso.opacity > 0.0f && o.render.iso.opacity <= 1.0f, "--surface-opacity",
+          str(o.render.iso.opacity), "give an opacity in (0, 1]");
+  for (const auto& [name, v] : {std::pair<const char*, float>{"--ambient", o.render.iso.ambient},
+                                {"--diffuse", o.render.iso.diffuse},
+                                {"--specular", o.render.iso.specular}}) {
+    require(v >= 0.0f && v <= 1.0f, name, str(v), "give a weight in [0, 1]");
+  }
+  require(o.render.iso.shininess >= 1.0f && o.render.iso.shininess <= 10000.0f, "--shininess",
+          str(o.render.iso.shininess), "give an exponent in [1, 10000]");
+  if (!o.tf_path.empty()) o.render.tf = load_transfer_function(o.tf_path);
+  if (app.count("--opacity-unit") > 0) {
+    require(o.render.opacity_unit > 0.0f && std::isfinite(o.render.opacity_unit), "--opacity-unit",
+            str(o.render.opacity_unit), "give a positive world distance");
+  } else if (o.render.tf.unit_distance) {
+    o.render.opacity_unit = *o.render.tf.unit_distance;
+  }
+  require(o.render.step_vox >= 0.01f && o.render.step_vox <= 8.0f, "--step", str(o.render.step_vox),
+          "give a step in [0.01, 8] voxels");
+  float art_value = 0.0f;
+  if (!parse_float(art, &art_value) || !(art_value > 0.0f && art_value <= 1.0f)) {
+    throw UserError("--art " + art + " is out of range: give an opacity in (0, 1], 1 = off");
+  }
+  o.render.art_threshold = art_value;
+
+  require(o.region_px >= 1, "--region", std::to_string(o.region_px),
+          "give a region side of at least 1 pixel");
+  require(o.region_px <= std::max(o.camera.width_px, o.camera.height_px), "--region",
+          std::to_string(o.region_px), "a region may not be larger than the image (" + image + ")");
+  o.assignment = parse_assignment(assign);
+  o.exchange = parse_exchange_method(exchange);
+  o.topology = parse_topology(topology);
+  require(o.machine.link_bytes_per_s > 0.0 && std::isfinite(o.machine.link_bytes_per_s),
+          "--link-mbps", std::to_string(o.machine.link_bytes_per_s / 1e6),
+          "give a positive bandwidth");
+  require(o.machine.hop_latency_s >= 0.0, "--hop-latency-us",
+          std::to_string(o.machine.hop_latency_s * 1e6), "give a latency >= 0");
+  require(o.machine.message_overhead_s >= 0.0, "--message-overhead-us",
+          std::to_string(o.machine.message_overhead_s * 1e6), "give an overhead >= 0");
+
+  o.network_time = parse_choice<NetworkTime>(network_time, "--network-time",
+                                             {{"auto", NetworkTime::Auto},
+                                              {"measured", NetworkTime::Measured},
+                                              {"routed", NetworkTime::Routed}});
+  o.exr_type = parse_choice<ExrPixelType>(
+      exr_type, "--exr-type", {{"half", ExrPixelType::Half}, {"float", ExrPixelType::Float}});
+  if (o.output.empty() && !o.no_output) {
+    throw UserError("--output is empty: give an EXR file name, or --no-output");
+  }
+  if (!o.no_output) (void)frame_path(o.output, 0, o.frames);  // checks the pattern
+  if (!o.report_path.empty()) {
+    const auto ends_with = [&](const std::string& s) {
+      return o.report_path.size() >= s.size() &&
+             o.report_path.compare(o.report_path.size() - s.size(), s.size(), s) == 0;
+    };
+    if (ends_with(".json")) {
+      o.report_format = ReportFormat::Json;
+    } else if (ends_with(".csv")) {
+      o.report_format = ReportFormat::Csv;
+    } else {
+      throw UserError("--report " + o.report_path +
+                      " has an unknown format: name a .json or "
+                      ".csv file");
+    }
+  }
+  return result;
+}
+
+void validate_for_ranks(const Options& o, int ranks) {
+  if (o.blocks) {
+    const glm::ivec3 b = *o.blocks;
+    const long long product = static_cast<long long>(b.x) * b.y * b.z;
+    if (b.x < 1 || b.y < 1 || b.z < 1 || product != ranks) {
+      std::ostringstream s;
+      s << "--blocks " << b.x << "," << b.y << "," << b.z << " makes " << product
+        << " blocks but there are " << ranks << " ranks: give three positive counts whose product"
+        << " is " << ranks;
+      throw UserError(s.str());
+    }
+  }
+  const std::int64_t voxels = std::int64_t{o.dims.x} * o.dims.y * o.dims.z;
+  if (ranks > voxels) {
+    std::ostringstream s;
+    s << ranks << " ranks are more than the " << voxels << " voxels of --volume " << o.volume
+      << ": run at most one rank per voxel";
+    throw UserError(s.str());
+  }
+  (void)make_block_grid(o.dims, o.blocks.value_or(near_cubic_factorization(ranks)));
+  (void)parse_mesh_shape(o.mesh_text, ranks, o.topology);
+}
+
+std::string frame_path(const std::string& pattern, int frame, int frames) {
+  const auto percent = pattern.find('%');
+  if (percent == std::string::npos) {
+    if (frames == 1) return pattern;
+    const auto slash = pattern.find_last_of('/');
+    auto dot = pattern.find_last_of('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) {
+      dot = pattern.size();
+    }
+    char number[16];
+    std::snprintf(number, sizeof number, ".%04d", frame);
+    return pattern.substr(0, dot) + number + pattern.substr(dot);
+  }
+  // Exactly one %d or %0Nd, nothing else with a percent sign.
+  std::size_t end = percent + 1;
+  int width = 0;
+  if (end < pattern.size() && pattern[end] == '0') {
+    ++end;
+    while (end < pattern.size() && pattern[end] >= '0' && pattern[end] <= '9') {
+      width = width * 10 + (pattern[end] - '0');
+      ++end;
+    }
+  }
+  if (end >= pattern.size() || pattern[end] != 'd' || width > 9 ||
+      pattern.find('%', end) != std::string::npos) {
+    throw UserError("--output " + pattern +
+                    " has a bad frame pattern: use one %d or %04d for the frame number");
+  }
+  char number[16];
+  std::snprintf(number, sizeof number, "%0*d", width, frame);
+  return pattern.substr(0, percent) + number + pattern.substr(end + 1);
+}
+
+}  // namespace deltacast

@@ -1,0 +1,180 @@
+#include "deltacast/report.h"
+
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "deltacast/image_io.h"
+
+namespace deltacast {
+
+namespace {
+
+constexpr int kRender = static_cast<int>(Phase::Render);
+constexpr int kRedistribute = static_cast<int>(Phase::Redistribute);
+constexpr int kComposite = static_cast<int>(Phase::Composite);
+constexpr int kGather = static_cast<int>(Phase::Gather);
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+const char* mode_name(const Options& o) {
+  if (o.redistribution_only) return "redistribution only (paper Sec. 5)";
+  return o.render.mode == RenderMode::Iso ? "iso" : "dvr";
+}
+
+nlohmann::json spread_json(const Spread& s) {
+  return {{"min", s.min}, {"mean", s.mean}, {"max", s.max}};
+}
+
+}  // namespace
+
+void print_run_header(std::ostream& out, const Options& o, const BlockGrid& blocks,
+                      const MeshShape& mesh, bool measured, int ranks) {
+  out << "deltacast: " << ranks << " ranks, blocks " << blocks.counts.x << "x" << blocks.counts.y
+      << "x" << blocks.counts.z << " of " << o.volume << " (" << o.dims.x << "x" << o.dims.y << "x"
+      << o.dims.z << "), image " << o.camera.width_px << "x" << o.camera.height_px << ", mode "
+      << mode_name(o) << "\n";
+  out << "  regions " << o.region_px << " px, " << to_string(o.assignment) << " assignment, "
+      << to_string(o.exchange) << " exchange; virtual " << to_string(mesh)
+      << ", c = " << o.machine.link_bytes_per_s / 1e6 << " MB/s; emulated network time: "
+      << (measured ? "measured wall clock" : "routed mesh prediction") << "\n";
+}
+
+void print_frame_row(std::ostream& out, const FrameReport& f, bool with_header) {
+  if (with_header) {
+    out << "frame  render  redist  compos  gather |  MB sent   msgs  busiest KB | Delta: eq-ms "
+           "routed-ms | emul fps  wall fps\n";
+    out << "       cpu ms wall ms  cpu ms wall ms |                            |                 "
+           "         |\n";
+  }
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "%5d %7.2f %7.2f %7.2f %7.2f | %8.3f %6llu %11.1f | %11.3f %9.3f | %8.2f %9.2f\n",
+                f.frame, 1e3 * f.cpu_s[kRender].max, 1e3 * f.wall_s[kRedistribute].max,
+                1e3 * f.cpu_s[kComposite].max, 1e3 * f.wall_s[kGather].max,
+                static_cast<double>(f.bytes_sent) / 1e6,
+                static_cast<unsigned long long>(f.messages_sent),
+                static_cast<double>(f.redistribution.traffic.busiest_link_bytes) / 1e3,
+                1e3 * f.redistribution.formula_s, 1e3 * f.redistribution.routed_s, f.emulated_fps(),
+                f.wall_fps());
+  out << line;
+}
+
+void print_summary(std::ostream& out, const std::vector<FrameReport>& frames, bool measured) {
+  if (frames.empty()) return;
+  double emulated = 0.0, wall = 0.0, bytes = 0.0, formula = 0.0, routed = 0.0, redist = 0.0;
+  for (const FrameReport& f : frames) {
+    emulated += f.emulated_s;
+    wall += f.frame_wall_s;
+    bytes += static_cast<double>(f.bytes_sent);
+    formula += f.redistribution.formula_s;
+    routed += f.redistribution.routed_s;
+    redist += f.wall_s[kRedistribute].max;
+  }
+  const double n = static_cast<double>(frames.size());
+  out << "summary over " << frames.size() << " frame(s): emulated " << fmt("%.2f", n / emulated)
+      << " fps (" << (measured ? "measured" : "routed") << " network), wall "
+      << fmt("%.2f", n / wall) << " fps; redistribution " << fmt("%.3f", bytes / n / 1e6)
+      << " MB/frame, measured " << fmt("%.3f", 1e3 * redist / n) << " ms, Delta eq. "
+      << fmt("%.3f", 1e3 * formula / n) << " ms, Delta routed " << fmt("%.3f", 1e3 * routed / n)
+      << " ms\n";
+}
+
+std::string report_json(const Options& o, const std::vector<FrameReport>& frames,
+                        const MeshShape& mesh) {
+  nlohmann::json j;
+  j["volume"] = o.volume;
+  j["dims"] = {o.dims.x, o.dims.y, o.dims.z};
+  j["image"] = {o.camera.width_px, o.camera.height_px};
+  j["mode"] = mode_name(o);
+  j["region_px"] = o.region_px;
+  j["assignment"] = std::string(to_string(o.assignment));
+  j["exchange"] = std::string(to_string(o.exchange));
+  j["mesh"] = to_string(mesh);
+  j["machine"] = {{"link_bytes_per_s", o.machine.link_bytes_per_s},
+                  {"hop_latency_s", o.machine.hop_latency_s},
+                  {"message_overhead_s", o.machine.message_overhead_s}};
+  j["frames"] = nlohmann::json::array();
+  for (const FrameReport& f : frames) {
+    nlohmann::json fj;
+    fj["frame"] = f.frame;
+    fj["ranks"] = f.ranks;
+    for (int p = 0; p < kPhaseCount; ++p) {
+      fj["phases"][phase_name(static_cast<Phase>(p))] = {{"cpu_s", spread_json(f.cpu_s[p])},
+                                                         {"wall_s", spread_json(f.wall_s[p])}};
+    }
+    fj["frame_wall_s"] = f.frame_wall_s;
+    fj["bytes_sent"] = f.bytes_sent;
+    fj["messages_sent"] = f.messages_sent;
+    fj["pixels_sent"] = f.pixels_sent;
+    fj["fragments_sent"] = f.fragments_sent;
+    fj["bytes_kept_local"] = f.bytes_kept_local;
+    fj["local_image_px"] = f.local_image_px;
+    fj["rays"] = f.rays;
+    fj["samples"] = f.samples;
+    fj["gather_bytes"] = f.gather_bytes;
+    const auto prediction = [](const RedistributionPrediction& p) {
+      return nlohmann::json{{"formula_s", p.formula_s},
+                            {"routed_s", p.routed_s},
+                            {"busiest_link_bytes", p.traffic.busiest_link_bytes},
+                            {"bisection_bytes", p.traffic.bisection_bytes},
+                            {"mean_hops_by_bytes", p.traffic.mean_hops_by_bytes},
+                            {"max_hops", p.traffic.max_hops}};
+    };
+    fj["delta_redistribution"] = prediction(f.redistribution);
+    fj["delta_gather"] = prediction(f.gather);
+    fj["network_time_source"] = source_name(f.source);
+    fj["emulated_s"] = f.emulated_s;
+    fj["emulated_fps"] = f.emulated_fps();
+    fj["wall_fps"] = f.wall_fps();
+    j["frames"].push_back(fj);
+  }
+  return j.dump(2) + "\n";
+}
+
+std::string report_csv(const std::vector<FrameReport>& frames) {
+  std::ostringstream s;
+  s << "frame,ranks";
+  for (int p = 0; p < kPhaseCount; ++p) {
+    const char* name = phase_name(static_cast<Phase>(p));
+    for (const char* clock : {"cpu", "wall"}) {
+      for (const char* stat : {"min", "mean", "max"})
+        s << "," << name << "_" << clock << "_" << stat << "_s";
+    }
+  }
+  s << ",frame_wall_s,bytes_sent,messages_sent,pixels_sent,fragments_sent,bytes_kept_local,"
+       "local_image_px,rays,samples,gather_bytes,busiest_link_bytes,bisection_bytes,"
+       "delta_formula_s,delta_routed_s,delta_gather_routed_s,network_time_source,emulated_s,"
+       "emulated_fps,wall_fps\n";
+  s.precision(9);
+  for (const FrameReport& f : frames) {
+    s << f.frame << "," << f.ranks;
+    for (int p = 0; p < kPhaseCount; ++p) {
+      for (const Spread* sp : {&f.cpu_s[p], &f.wall_s[p]}) {
+        s << "," << sp->min << "," << sp->mean << "," << sp->max;
+      }
+    }
+    s << "," << f.frame_wall_s << "," << f.bytes_sent << "," << f.messages_sent << ","
+      << f.pixels_sent << "," << f.fragments_sent << "," << f.bytes_kept_local << ","
+      << f.local_image_px << "," << f.rays << "," << f.samples << "," << f.gather_bytes << ","
+      << f.redistribution.traffic.busiest_link_bytes << ","
+      << f.redistribution.traffic.bisection_bytes << "," << f.redistribution.formula_s << ","
+      << f.redistribution.routed_s << "," << f.gather.routed_s << "," << source_name(f.source)
+      << "," << f.emulated_s << "," << f.emulated_fps() << "," << f.wall_fps() << "\n";
+  }
+  return s.str();
+}
+
+void write_report(const Options& options, const std::vector<FrameReport>& frames,
+                  const MeshShape& mesh) {
+  write_text_file(options.report_path, options.report_format == ReportFormat::Json
+                                           ? report_json(options, frames, mesh)
+                                           : report_csv(frames));
+}
+
+}  // namespace deltacast
