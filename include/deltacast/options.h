@@ -45,7 +45,7 @@ struct Options {
   int region_px = 16;
   Assignment assignment = Assignment::Random;
   std::uint64_t seed = 1;
-  ExchangeMethod exchange = ExchangeMethod::Alltoallv;
+  ExchangeMethod exchange = ExchangeMethod::PointToPoint;  // measured faster, docs/ARCHITECTURE.md
   bool redistribution_only = false;
   // Virtual Delta
   std::string mesh_text = "auto";
