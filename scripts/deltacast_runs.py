@@ -1,0 +1,56 @@
+"""Shared pieces of the experiment drivers: running deltacast under mpirun and reading its report."""
+
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def default_binary() -> Path:
+    return ROOT / "build" / "src" / "app" / "deltacast"
+
+
+def machine_line() -> str:
+    cores = os.cpu_count() or 1
+    return f"{platform.node()} ({platform.system()} {platform.release()}, {platform.machine()}), {cores} cores"
+
+
+def mpirun_command(ranks: int) -> list:
+    cmd = ["mpirun", "--oversubscribe", "--bind-to", "none", "-np", str(ranks)]
+    if hasattr(os, "geteuid") and os.geteuid() == 0:
+        cmd.append("--allow-run-as-root")
+    return cmd
+
+
+def run_deltacast(binary: Path, ranks: int, args: list, timeout_s: float = 1800.0) -> dict:
+    """Runs one deltacast job and returns its JSON report."""
+    with tempfile.TemporaryDirectory() as tmp:
+        report = Path(tmp) / "report.json"
+        cmd = mpirun_command(ranks) + [str(binary)] + args + ["--quiet", "--report", str(report)]
+        print("  $ " + " ".join(cmd), file=sys.stderr, flush=True)
+        done = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
+        if done.returncode != 0:
+            raise RuntimeError(f"deltacast failed ({done.returncode}): {done.stderr.strip()}")
+        return json.loads(report.read_text())
+
+
+def mean(values):
+    values = list(values)
+    return sum(values) / len(values) if values else 0.0
+
+
+def write_markdown(path: Path, title: str, header_lines: list, columns: list, rows: list,
+                   notes: list = ()) -> None:
+    lines = [f"# {title}", ""]
+    lines += [f"- {h}" for h in header_lines]
+    lines += ["", "| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    for row in rows:
+        lines.append("| " + " | ".join(str(c) for c in row) + " |")
+    if notes:
+        lines += [""] + list(notes)
+    path.write_text("\n".join(lines) + "\n")
