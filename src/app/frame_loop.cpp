@@ -28,7 +28,9 @@ CameraSpec resolve_camera(const Options& options, const GridInfo& grid) {
     const glm::vec3 dir = glm::normalize(glm::vec3(0.55f, 0.45f, 1.0f));
     const float half =
         c.orthographic ? 0.5f * c.ortho_height : std::sin(0.5f * glm::radians(c.fovy_deg));
-    const float distance = c.orthographic ? 3.0f * radius : 1.02f * radius / half;
+    // The sources of the analytic volumes keep clear of the faces: frame the box a little tighter
+    // than its bounding sphere.
+    const float distance = c.orthographic ? 3.0f * radius : 0.8f * radius / half;
     c.eye = c.look_at + distance * dir;
   }
   return c;
