@@ -111,6 +111,11 @@ def main() -> int:
         notes.append(f"- {size}^2: measured size grows with n: {'yes' if grows else 'no'}; "
                      f"routed Delta time falls with n: {'yes' if falls else 'no'} "
                      f"(the paper: size grows, time falls, Figs. 13-14)")
+    for r in rows:
+        if r["ranks"] == 216 and r["image"] == 256:
+            notes.append(f"- 6^3 = 216 nodes, 256^2 image ({args.wire}, {bpp} B/px): Delta routed "
+                         f"{r['time_routed_ms']:.2f} ms, formula {r['time_formula_measured_m_ms']:.2f} ms, "
+                         f"eq. 9 {r['time_eq9_ms']:.2f} ms; the paper measured under 10 ms on the Delta (Sec. 6.1)")
     dr.write_markdown(Path(f"{stem}.md"), "Figs. 13-14: redistribution size and time", header, cols, table, notes)
 
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5))
