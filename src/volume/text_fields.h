@@ -1,0 +1,64 @@
+// Strict number parsing for options and header fields (private to deltacast::volume).
+#pragma once
+
+#include <charconv>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace deltacast::detail {
+
+inline std::string_view trimmed(std::string_view s) {
+  const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+// The whole of `s` as an integer, or nothing.
+inline std::optional<std::int64_t> parse_int(std::string_view s) {
+  s = trimmed(s);
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  std::int64_t v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || end != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+// The whole of `s` as a number (nan and inf included), or nothing.
+inline std::optional<double> parse_number(std::string_view s) {
+  s = trimmed(s);
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  double v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || end != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+// Pieces of `s` between `separator`s (empty pieces kept) or, for ' ', between runs of blanks.
+inline std::vector<std::string_view> split(std::string_view s, char separator) {
+  std::vector<std::string_view> parts;
+  if (separator == ' ') {
+    std::size_t i = 0;
+    while (i < s.size()) {
+      while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+      std::size_t j = i;
+      while (j < s.size() && s[j] != ' ' && s[j] != '\t') ++j;
+      if (j > i) parts.push_back(s.substr(i, j - i));
+      i = j;
+    }
+    return parts;
+  }
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t k = s.find(separator, start);
+    parts.push_back(s.substr(start, k == std::string_view::npos ? k : k - start));
+    if (k == std::string_view::npos) break;
+    start = k + 1;
+  }
+  return parts;
+}
+
+}  // namespace deltacast::detail
