@@ -7,6 +7,28 @@
 // images front to back gives the one-block image (DESIGN.md invariants 1 and 2). In iso mode a
 // surface crossing between samples k-1 and k belongs to the owner of sample k; the block reads
 // sample k-1 through its ghost voxels.
+//
+// Accelerations, each named and switchable (RenderSettings):
+// - octree: samples inside min/max octree nodes that cannot contribute are jumped over (k moves
+//   forward on the same global grid). Exact: on and off give bit-identical images (DESIGN.md
+//   invariant 3). dvr skips a node when StepTable::transparent_over(min, max); iso skips the
+//   samples after the first one in a node with iso outside its range (max < iso or min >= iso),
+//   so every pair (k-1, k) that could hold a crossing is still compared.
+// - art_threshold: adaptive ray termination; 1 is exact.
+// - adaptive: image-space adaptive sampling after Shu & Liu (isosceles right triangles over a
+//   lattice of adaptive_lattice_px pixels, anchored at global screen multiples of it). A triangle
+//   is split at the midpoint of its hypotenuse while the premultiplied channels of its corners
+//   differ by more than adaptive_tolerance, or its corners disagree on hit (alpha > 0) or miss,
+//   or all its corners miss but a ray inside it might meet an octree node that can contribute
+//   (the node footprints are rasterised conservatively). Leaves are filled by barycentric
+//   interpolation of their corners. Thin-feature rule: a pixel that full sampling renders with
+//   alpha > 0 is never rendered as empty, because it either is cast or lies in a leaf whose three
+//   corners all hit. The limit: a hole or a colour detail smaller than a leaf whose corners agree
+//   within the tolerance can be smoothed over. Adaptive sampling is not exact and NOT partition
+//   invariant (DESIGN.md invariant 1 holds only with adaptive off): each block decides its own
+//   subdivision from its own colours.
+// - threads: rows (or lattice squares) of the local image shared by std::thread workers; every
+//   thread count gives the identical image.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +38,7 @@
 #include "deltacast/camera.h"
 #include "deltacast/grid.h"
 #include "deltacast/image.h"
+#include "deltacast/min_max_octree.h"
 #include "deltacast/transfer_function.h"
 #include "deltacast/voxel_block.h"
 
@@ -41,11 +64,19 @@ struct RenderSettings {
   IsoSettings iso;
   TransferFunction tf = default_transfer_function();
   float opacity_unit = 0.0f;  // world units; 0 means the volume's largest extent / 128
+  bool octree = true;         // min/max octree skipping (exact)
+  bool adaptive = false;      // adaptive image-space sampling (approximate)
+  // Largest difference of a premultiplied channel between a leaf triangle's corners.
+  float adaptive_tolerance = 0.02f;
+  int adaptive_lattice_px = 8;  // coarse lattice spacing, a power of two in [1, 64]
+  int threads = 1;              // worker threads in this rank, >= 1
 };
 
 struct RenderStats {
-  std::uint64_t rays = 0;     // rays that met the owned box
-  std::uint64_t samples = 0;  // samples taken (volume reads of owned positions)
+  std::uint64_t rays = 0;       // rays that met the owned box
+  std::uint64_t samples = 0;    // samples taken (volume reads of owned positions)
+  std::uint64_t rays_cast = 0;  // rays traced (every pixel, or the lattice points when adaptive)
+  std::uint64_t pixels = 0;     // pixels of the local image
 };
 
 // The step between samples in world units.
@@ -57,7 +88,13 @@ int ghost_voxels(const RenderSettings& settings);
 
 // Renders the samples of `owned` (voxel indices) seen by `camera`, reading `voxels` (which must
 // hold owned plus ghost_voxels(settings) on every side, clamped to the volume). The image covers
-// camera.bounding_rect of the owned box; pixels whose rays miss it are zero.
+// camera.bounding_rect of the owned box; pixels whose rays miss it are zero. `octree` must have
+// been built from `voxels`; build it once and reuse it across frames. Throws UserError for
+// settings out of range (threads < 1, lattice not a power of two in [1, 64]).
+Image render_block(const Camera& camera, const VoxelBlock& voxels, const MinMaxOctree& octree,
+                   const Box3i& owned, const RenderSettings& settings,
+                   RenderStats* stats = nullptr);
+// The same, building the octree for this call (when octree or adaptive is on).
 Image render_block(const Camera& camera, const VoxelBlock& voxels, const Box3i& owned,
                    const RenderSettings& settings, RenderStats* stats = nullptr);
 

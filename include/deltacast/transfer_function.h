@@ -67,8 +67,15 @@ class StepTable {
            f * (table_[static_cast<std::size_t>(j)] - table_[static_cast<std::size_t>(i)]);
   }
 
+  // True when lookup(v) is exactly (0, 0, 0, 0) for every v in [lo, hi]: every table entry that
+  // interpolation can touch there is zero. This, not TransferFunction::transparent_over, is what
+  // makes skipping exact, since interpolation between entries reaches a little past a transparent
+  // range of the transfer function. False for an empty or NaN range. O(1).
+  bool transparent_over(float lo, float hi) const;
+
  private:
   std::vector<glm::vec4> table_;
+  std::vector<int> nonzero_before_;  // entries [0, i) that are not all zero
   float lo_ = 0.0f, scale_ = 1.0f, last_ = 0.0f;
 };
 

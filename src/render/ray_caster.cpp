@@ -1,8 +1,14 @@
 #include "deltacast/ray_caster.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <sstream>
+#include <thread>
+
+#include "adaptive_sampling.h"
+#include "block_caster.h"
 
 namespace deltacast {
 
@@ -44,22 +50,14 @@ Interval intersect_box(const glm::vec3& origin, const glm::vec3& dir, const glm:
   return {t0, t1};
 }
 
-namespace {
-
-// Everything about one ray that does not depend on the block, computed the same way by every
-// block so that sample positions agree bit for bit.
-struct RaySetup {
-  glm::vec3 u_origin;  // ray origin in continuous index space
-  glm::vec3 u_dir;     // world-unit ray step in index space
-  glm::vec3 dir;       // world direction
-  float t0;            // first sample
-};
+namespace detail {
 
 bool setup_ray(const Ray& ray, const GridInfo& grid, RaySetup* out) {
   const glm::vec3 inv_spacing = 1.0f / grid.spacing;
   out->u_origin = (ray.origin - grid.origin) * inv_spacing - 0.5f;
   out->u_dir = ray.dir * inv_spacing;
   out->dir = ray.dir;
+  out->inv_u_dir = 1.0f / out->u_dir;
   const Interval whole =
       intersect_box(out->u_origin, out->u_dir, glm::vec3(-0.5f), glm::vec3(grid.dims) - 0.5f);
   if (whole.empty() || whole.t1 < 0.0f) return false;
@@ -67,12 +65,22 @@ bool setup_ray(const Ray& ray, const GridInfo& grid, RaySetup* out) {
   return true;
 }
 
-struct OwnedBox {
-  glm::vec3 lo, hi;  // half-open, index space
-  bool contains(const glm::vec3& u) const {
-    return u.x >= lo.x && u.y >= lo.y && u.z >= lo.z && u.x < hi.x && u.y < hi.y && u.z < hi.z;
-  }
-};
+CellSampler::CellSampler(const VoxelBlock& voxels) {
+  const GridInfo& grid = voxels.grid();
+  const glm::ivec3 size = voxels.box().size();
+  base_ = voxels.values().data();
+  lo_ = voxels.box().lo;
+  sy_ = size.x;
+  sz_ = static_cast<std::ptrdiff_t>(size.x) * size.y;
+  const glm::ivec3 step = glm::min(grid.dims - 1, glm::ivec3(1));
+  dx_ = step.x;
+  dy_ = step.y * sy_;
+  dz_ = step.z * sz_;
+  hi_ = glm::vec3(grid.dims - 1);
+  cap_ = glm::max(grid.dims - 2, glm::ivec3(0));
+}
+
+namespace {
 
 glm::vec3 shade_iso(const glm::vec3& gradient, const glm::vec3& ray_dir, const IsoSettings& iso) {
   const glm::vec3 light = -ray_dir;  // headlight: the light sits at the eye
@@ -87,127 +95,298 @@ glm::vec3 shade_iso(const glm::vec3& gradient, const glm::vec3& ray_dir, const I
   return glm::min(c, glm::vec3(1.0f));
 }
 
-class BlockCaster {
- public:
-  BlockCaster(const VoxelBlock& voxels, const Box3i& owned, const RenderSettings& settings)
-      : voxels_(voxels), settings_(settings) {
-    box_.lo = glm::vec3(owned.lo) - 0.5f;
-    box_.hi = glm::vec3(owned.hi) - 0.5f;
-    dt_ = step_world(voxels.grid(), settings);
-    if (settings.mode == RenderMode::Dvr) {
-      table_ = StepTable(settings.tf, dt_, opacity_unit_world(voxels.grid(), settings));
-    }
-  }
-
-  Rgba cast(const Ray& ray, RenderStats* stats) const {
-    RaySetup r;
-    if (!setup_ray(ray, voxels_.grid(), &r)) return {};
-    const Interval in_block = intersect_box(r.u_origin, r.u_dir, box_.lo, box_.hi);
-    if (in_block.empty() || in_block.t1 < r.t0) return {};
-    // Candidate sample numbers, one wider on each side than the interval says: ownership is then
-    // decided by the position test alone, the same way in every block.
-    const float first = std::max(in_block.t0, r.t0);
-    const auto k_lo =
-        std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((first - r.t0) / dt_)) - 1);
-    const auto k_hi = static_cast<std::int64_t>(std::ceil((in_block.t1 - r.t0) / dt_)) + 1;
-    if (stats) ++stats->rays;
-    return settings_.mode == RenderMode::Dvr ? cast_dvr(r, k_lo, k_hi, stats)
-                                             : cast_iso(r, k_lo, k_hi, stats);
-  }
-
- private:
-  glm::vec3 position(const RaySetup& r, std::int64_t k) const {
-    const float t = r.t0 + static_cast<float>(k) * dt_;
-    return r.u_origin + t * r.u_dir;
-  }
-
-  Rgba cast_dvr(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi, RenderStats* stats) const {
-    glm::vec4 acc(0.0f);
-    std::uint64_t taken = 0;
-    for (std::int64_t k = k_lo; k <= k_hi; ++k) {
-      const glm::vec3 u = position(r, k);
-      if (!box_.contains(u)) continue;
-      ++taken;
-      const glm::vec4 c = table_.lookup(voxels_.sample_index(u));
-      acc += (1.0f - acc.a) * c;
-      if (acc.a >= settings_.art_threshold) break;
-    }
-    if (stats) stats->samples += taken;
-    return {acc.r, acc.g, acc.b, acc.a};
-  }
-
-  Rgba cast_iso(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi, RenderStats* stats) const {
-    const IsoSettings& iso = settings_.iso;
-    glm::vec4 acc(0.0f);
-    std::uint64_t taken = 0;
-    bool have_prev = false;
-    float prev = 0.0f;
-    for (std::int64_t k = k_lo; k <= k_hi; ++k) {
-      const glm::vec3 u = position(r, k);
-      if (!box_.contains(u)) {
-        have_prev = false;
-        continue;
-      }
-      if (!have_prev && k > 0) {
-        prev = voxels_.sample_index(position(r, k - 1));
-        have_prev = true;
-      }
-      const float v = voxels_.sample_index(u);
-      ++taken;
-      if (have_prev && ((prev < iso.value) != (v < iso.value))) {
-        const glm::vec3 hit = refine(r, k, prev, v);
-        const glm::vec3 colour = shade_iso(voxels_.gradient_index(hit), r.dir, iso);
-        const float a = iso.opacity;
-        acc += (1.0f - acc.a) * glm::vec4(colour * a, a);
-        if (acc.a >= settings_.art_threshold) break;
-      }
-      prev = v;
-      have_prev = true;
-    }
-    if (stats) stats->samples += taken;
-    return {acc.r, acc.g, acc.b, acc.a};
-  }
-
-  // The crossing between samples k-1 (value a) and k (value b): a linear estimate improved by one
-  // step of regula falsi on the interpolated field.
-  glm::vec3 refine(const RaySetup& r, std::int64_t k, float a, float b) const {
-    const float iso = settings_.iso.value;
-    const float t_a = r.t0 + static_cast<float>(k - 1) * dt_;
-    float lo = 0.0f, hi = 1.0f, f_lo = a - iso, f_hi = b - iso;
-    float f = f_lo / (f_lo - f_hi);
-    const float v = voxels_.sample_index(r.u_origin + (t_a + f * dt_) * r.u_dir) - iso;
-    if ((v < 0.0f) == (f_lo < 0.0f)) {
-      lo = f;
-      f_lo = v;
-    } else {
-      hi = f;
-      f_hi = v;
-    }
-    if (f_lo != f_hi) f = lo + (hi - lo) * f_lo / (f_lo - f_hi);
-    return r.u_origin + (t_a + f * dt_) * r.u_dir;
-  }
-
-  const VoxelBlock& voxels_;
-  const RenderSettings& settings_;
-  OwnedBox box_;
-  float dt_ = 0.0f;
-  StepTable table_;
-};
-
 }  // namespace
 
-Image render_block(const Camera& camera, const VoxelBlock& voxels, const Box3i& owned,
-                   const RenderSettings& settings, RenderStats* stats) {
+BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, const Box3i& owned,
+                         const RenderSettings& settings)
+    : voxels_(voxels), settings_(settings), sampler_(voxels), octree_(octree) {
+  box_lo_ = glm::vec3(owned.lo) - 0.5f;
+  box_hi_ = glm::vec3(owned.hi) - 0.5f;
+  dt_ = step_world(voxels.grid(), settings);
+  if (settings.mode == RenderMode::Dvr) {
+    table_ = StepTable(settings.tf, dt_, opacity_unit_world(voxels.grid(), settings));
+  }
+  if (!octree_) return;
+  DELTACAST_CHECK(octree_->box() == voxels.box());
+  skipping_ = settings.octree;
+  lo_ = octree_->box().lo;
+  cap_ = glm::max(voxels.grid().dims - 2, glm::ivec3(0));
+  for (int level = 0; level < octree_->levels(); ++level) {
+    counts_.push_back(octree_->node_counts(level));
+    offsets_.push_back(octree_->node_offset(level, glm::ivec3(0)));
+  }
+  skip_.resize(octree_->node_total());
+  const float iso = settings.iso.value;
+  const bool dvr = settings.mode == RenderMode::Dvr;
+  for (std::size_t i = 0; i < skip_.size(); ++i) {
+    const ValueRange r = octree_->ranges()[i];
+    if (dvr) {
+      skip_[i] = table_.transparent_over(r.min, r.max) ? kSkipTransparent : 0;
+    } else {
+      skip_[i] = r.max < iso ? kSkipBelow : (r.min >= iso ? kSkipAbove : 0);
+    }
+  }
+}
+
+// Samples k .. m-1 all lie in the coarsest node with skip flag `flag` holding `cell` (sample k's
+// cell): the cell index of a computed sample position is monotone in k along each axis (every
+// operation from k to the cell is monotone), so the samples of one node form a run of k. The run's
+// end is estimated from where the ray leaves the node and then checked against the computed
+// positions.
+std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64_t k_end,
+                                   const glm::ivec3& cell, std::uint8_t flag) const {
+  const glm::ivec3 rel = cell - lo_;
+  int level = 0;
+  while (level + 1 < static_cast<int>(counts_.size())) {
+    const glm::ivec3 n = rel >> (MinMaxOctree::kBrickShift + level + 1);
+    const glm::ivec3 c = counts_[static_cast<std::size_t>(level + 1)];
+    if (skip_[offsets_[static_cast<std::size_t>(level + 1)] +
+              static_cast<std::size_t>(n.x + c.x * (n.y + c.y * n.z))] != flag) {
+      break;
+    }
+    ++level;
+  }
+  const int shift = MinMaxOctree::kBrickShift + level;
+  const glm::ivec3 node = rel >> shift;
+  float t_exit = std::numeric_limits<float>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (r.u_dir[a] > 0.0f) {
+      const int c_hi = lo_[a] + ((node[a] + 1) << shift);
+      if (c_hi <= cap_[a]) {
+        t_exit = std::min(t_exit, (static_cast<float>(c_hi) - r.u_origin[a]) * r.inv_u_dir[a]);
+      }
+    } else if (r.u_dir[a] < 0.0f) {
+      const int c_lo = lo_[a] + (node[a] << shift);
+      if (c_lo > 0) {
+        t_exit = std::min(t_exit, (static_cast<float>(c_lo) - r.u_origin[a]) * r.inv_u_dir[a]);
+      }
+    }
+  }
+  const float x = (t_exit - r.t0) / dt_;
+  // x >= 0 but for rounding, where truncation only errs high, which the check below corrects.
+  std::int64_t m = x < static_cast<float>(k_end) ? static_cast<std::int64_t>(x) + 1 : k_end + 1;
+  m = std::max(m, k + 1);
+  const auto in_node = [&](std::int64_t j) {
+    glm::vec3 f;
+    return ((sampler_.cell(position(r, j), &f) - lo_) >> shift) == node;
+  };
+  if (m - 1 > k && !in_node(m - 1)) {
+    // The estimate overshot by rounding: find the run's last sample, k <= last < m - 1.
+    std::int64_t in = k, out = m - 1;
+    while (out - in > 1) {
+      const std::int64_t mid = in + (out - in) / 2;
+      (in_node(mid) ? in : out) = mid;
+    }
+    m = in + 1;
+  }
+  return m;
+}
+
+Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats) const {
+  RaySetup r;
+  if (!setup_ray(ray, voxels_.grid(), &r)) return {};
+  const Interval in_block = intersect_box(r.u_origin, r.u_dir, box_lo_, box_hi_);
+  if (in_block.empty() || in_block.t1 < r.t0) return {};
+  // Candidate sample numbers, one wider on each side than the interval says: ownership is then
+  // decided by the position test alone, the same way in every block.
+  const float first = std::max(in_block.t0, r.t0);
+  const auto k_lo =
+      std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((first - r.t0) / dt_)) - 1);
+  const auto k_hi = static_cast<std::int64_t>(std::ceil((in_block.t1 - r.t0) / dt_)) + 1;
+  ++stats.rays;
+  return settings_.mode == RenderMode::Dvr ? cast_dvr(r, k_lo, k_hi, stats)
+                                           : cast_iso(r, k_lo, k_hi, stats);
+}
+
+namespace {
+inline bool inside(const glm::vec3& u, const glm::vec3& lo, const glm::vec3& hi) {
+  return u.x >= lo.x && u.y >= lo.y && u.z >= lo.z && u.x < hi.x && u.y < hi.y && u.z < hi.z;
+}
+}  // namespace
+
+Rgba BlockCaster::cast_dvr(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
+                           RenderStats& stats) const {
+  glm::vec4 acc(0.0f);
+  std::uint64_t taken = 0;
+  const float art = settings_.art_threshold;
+  for (std::int64_t k = k_lo; k <= k_hi;) {
+    const glm::vec3 u = position(r, k);
+    if (!inside(u, box_lo_, box_hi_)) {
+      ++k;
+      continue;
+    }
+    glm::vec3 f;
+    const glm::ivec3 c = sampler_.cell(u, &f);
+    if (skipping_) {
+      if (const std::uint8_t flag = brick_flag(c); flag != 0) {
+        k = skip_end(r, k, k_hi, c, flag);
+        continue;
+      }
+    }
+    ++taken;
+    const glm::vec4 s = table_.lookup(sampler_.at(c, f));
+    acc += (1.0f - acc.a) * s;
+    if (acc.a >= art) break;
+    ++k;
+  }
+  stats.samples += taken;
+  return {acc.r, acc.g, acc.b, acc.a};
+}
+
+// A crossing lies between samples k-1 and k when they fall on different sides of the isovalue.
+// Only the side of k-1 is needed to test; its value is read again only to refine a crossing.
+// A run of samples inside a node whose whole range lies on the previous sample's side holds no
+// crossing, so it is jumped over unread.
+Rgba BlockCaster::cast_iso(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
+                           RenderStats& stats) const {
+  const IsoSettings& iso = settings_.iso;
+  glm::vec4 acc(0.0f);
+  std::uint64_t taken = 0;
+  bool have_prev = false;   // the side of sample k-1 is known
+  bool prev_value = false;  // and so is its value, in prev
+  bool prev_below = false;
+  float prev = 0.0f;
+  for (std::int64_t k = k_lo; k <= k_hi;) {
+    const glm::vec3 u = position(r, k);
+    if (!inside(u, box_lo_, box_hi_)) {
+      have_prev = false;
+      ++k;
+      continue;
+    }
+    glm::vec3 f;
+    const glm::ivec3 c = sampler_.cell(u, &f);
+    if (skipping_ && have_prev) {
+      const std::uint8_t flag = brick_flag(c);
+      if (flag != 0 && (flag == kSkipBelow) == prev_below) {
+        k = skip_end(r, k, k_hi, c, flag);
+        prev_value = false;
+        continue;
+      }
+    }
+    if (!have_prev && k > 0) {
+      prev = sampler_.sample(position(r, k - 1));
+      prev_below = prev < iso.value;
+      have_prev = prev_value = true;
+    }
+    const float v = sampler_.at(c, f);
+    const bool below = v < iso.value;
+    ++taken;
+    if (have_prev && prev_below != below) {
+      if (!prev_value) prev = sampler_.sample(position(r, k - 1));
+      const glm::vec3 hit = refine(r, k, prev, v);
+      const glm::vec3 colour = shade_iso(voxels_.gradient_index(hit), r.dir, iso);
+      const float a = iso.opacity;
+      acc += (1.0f - acc.a) * glm::vec4(colour * a, a);
+      if (acc.a >= settings_.art_threshold) break;
+    }
+    prev = v;
+    prev_below = below;
+    have_prev = prev_value = true;
+    ++k;
+  }
+  stats.samples += taken;
+  return {acc.r, acc.g, acc.b, acc.a};
+}
+
+// The crossing between samples k-1 (value a) and k (value b): a linear estimate improved by one
+// step of regula falsi on the interpolated field.
+glm::vec3 BlockCaster::refine(const RaySetup& r, std::int64_t k, float a, float b) const {
+  const float iso = settings_.iso.value;
+  const float t_a = r.t0 + static_cast<float>(k - 1) * dt_;
+  float lo = 0.0f, hi = 1.0f, f_lo = a - iso, f_hi = b - iso;
+  float f = f_lo / (f_lo - f_hi);
+  const float v = sampler_.sample(r.u_origin + (t_a + f * dt_) * r.u_dir) - iso;
+  if ((v < 0.0f) == (f_lo < 0.0f)) {
+    lo = f;
+    f_lo = v;
+  } else {
+    hi = f;
+    f_hi = v;
+  }
+  if (f_lo != f_hi) f = lo + (hi - lo) * f_lo / (f_lo - f_hi);
+  return r.u_origin + (t_a + f * dt_) * r.u_dir;
+}
+
+}  // namespace detail
+
+namespace {
+
+void check_settings(const RenderSettings& settings) {
+  if (settings.threads < 1) {
+    std::ostringstream s;
+    s << "threads " << settings.threads << " is not a thread count: give 1 or more";
+    throw UserError(s.str());
+  }
+  const int l = settings.adaptive_lattice_px;
+  if (settings.adaptive && (l < 1 || l > 64 || (l & (l - 1)) != 0)) {
+    std::ostringstream s;
+    s << "adaptive lattice " << l << " px is not a power of two in [1, 64]";
+    throw UserError(s.str());
+  }
+}
+
+// Every row of `rect`, shared out to `threads` workers a row at a time; each pixel is computed
+// alone, so the image does not depend on the thread count.
+void cast_rows(const Camera& camera, const detail::BlockCaster& caster, int threads, Image& image,
+               RenderStats& stats) {
+  const Rect rect = image.rect();
+  std::atomic<int> next_row{rect.y0};
+  const auto work = [&](RenderStats& local) {
+    for (int y = next_row++; y < rect.y1; y = next_row++) {
+      for (int x = rect.x0; x < rect.x1; ++x) image.at(x, y) = caster.cast(camera.ray(x, y), local);
+    }
+  };
+  const int workers = std::min(threads, rect.height());
+  std::vector<RenderStats> local(static_cast<std::size_t>(workers));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < workers; ++t)
+    pool.emplace_back(work, std::ref(local[static_cast<std::size_t>(t)]));
+  work(local[0]);
+  for (std::thread& t : pool) t.join();
+  for (const RenderStats& s : local) {
+    stats.rays += s.rays;
+    stats.samples += s.samples;
+  }
+  stats.rays_cast += static_cast<std::uint64_t>(rect.area());
+}
+
+Image render_with(const Camera& camera, const VoxelBlock& voxels, const MinMaxOctree* octree,
+                  const Box3i& owned, const RenderSettings& settings, RenderStats* stats) {
+  check_settings(settings);
   const Rect rect = camera.bounding_rect(owned_world_box(voxels.grid(), owned));
   Image image(rect);
   if (rect.empty() || owned.empty()) return image;
-  const BlockCaster caster(voxels, owned, settings);
-  for (int y = rect.y0; y < rect.y1; ++y) {
-    for (int x = rect.x0; x < rect.x1; ++x) {
-      image.at(x, y) = caster.cast(camera.ray(x, y), stats);
-    }
+  const detail::BlockCaster caster(voxels, octree, owned, settings);
+  RenderStats local;
+  local.pixels = static_cast<std::uint64_t>(rect.area());
+  if (settings.adaptive) {
+    detail::cast_adaptive(camera, caster, settings, image, local);
+  } else {
+    cast_rows(camera, caster, settings.threads, image, local);
+  }
+  if (stats) {
+    stats->rays += local.rays;
+    stats->samples += local.samples;
+    stats->rays_cast += local.rays_cast;
+    stats->pixels += local.pixels;
   }
   return image;
+}
+
+}  // namespace
+
+Image render_block(const Camera& camera, const VoxelBlock& voxels, const MinMaxOctree& octree,
+                   const Box3i& owned, const RenderSettings& settings, RenderStats* stats) {
+  return render_with(camera, voxels, &octree, owned, settings, stats);
+}
+
+Image render_block(const Camera& camera, const VoxelBlock& voxels, const Box3i& owned,
+                   const RenderSettings& settings, RenderStats* stats) {
+  if (settings.octree || settings.adaptive) {
+    const MinMaxOctree octree(voxels);
+    return render_with(camera, voxels, &octree, owned, settings, stats);
+  }
+  return render_with(camera, voxels, nullptr, owned, settings, stats);
 }
 
 }  // namespace deltacast

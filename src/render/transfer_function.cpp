@@ -1,5 +1,6 @@
 #include "deltacast/transfer_function.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -143,6 +144,25 @@ StepTable::StepTable(const TransferFunction& tf, float step_world, float unit_di
                     : static_cast<float>(1.0 - std::pow(1.0 - static_cast<double>(c.a), exponent));
     table_[static_cast<std::size_t>(i)] = glm::vec4(glm::vec3(c) * a, a);
   }
+  nonzero_before_.assign(table_.size() + 1, 0);
+  for (std::size_t i = 0; i < table_.size(); ++i) {
+    nonzero_before_[i + 1] = nonzero_before_[i] + (table_[i] != glm::vec4(0.0f) ? 1 : 0);
+  }
+}
+
+bool StepTable::transparent_over(float lo, float hi) const {
+  if (!(lo <= hi) || table_.empty()) return false;
+  // lookup's position in the table is monotone in the value, so the entries read for values in
+  // [lo, hi] lie between the lower entry at lo and the upper entry at hi.
+  const auto position = [this](float v) {
+    const float x = (v - lo_) * scale_;
+    return x < 0.0f ? 0.0f : (x > last_ ? last_ : x);
+  };
+  const int last = static_cast<int>(table_.size()) - 1;
+  const int i = static_cast<int>(position(lo));
+  const int j = std::min(static_cast<int>(position(hi)) + 1, last);
+  return nonzero_before_[static_cast<std::size_t>(j) + 1] ==
+         nonzero_before_[static_cast<std::size_t>(i)];
 }
 
 }  // namespace deltacast

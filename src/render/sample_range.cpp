@@ -1,0 +1,93 @@
+#include "deltacast/sample_range.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "deltacast/ray_caster.h"
+
+namespace deltacast {
+
+bool make_sample_ray(const Ray& ray, const GridInfo& grid, float dt, SampleRay* out) {
+  const glm::vec3 inv_spacing = 1.0f / grid.spacing;
+  out->u_origin = (ray.origin - grid.origin) * inv_spacing - 0.5f;
+  out->u_dir = ray.dir * inv_spacing;
+  out->dir = ray.dir;
+  out->dt = dt;
+  const Interval whole =
+      intersect_box(out->u_origin, out->u_dir, glm::vec3(-0.5f), glm::vec3(grid.dims) - 0.5f);
+  if (whole.empty() || whole.t1 < 0.0f) return false;
+  out->t0 = std::max(whole.t0, 0.0f);
+  // Two samples of slack past the exit: the run search below decides ownership exactly, this
+  // only bounds it, the same way for every block.
+  const double span = (static_cast<double>(whole.t1) - static_cast<double>(out->t0)) / dt;
+  out->k_max = static_cast<std::int64_t>(std::ceil(span)) + 2;
+  return true;
+}
+
+namespace {
+
+// The smallest k in [0, k_max + 1] for which `pred(k)` holds, where pred is false up to some k and
+// true from there on (k_max + 1 when it never holds). `guess` is tried first.
+template <class Pred>
+std::int64_t first_true(std::int64_t k_max, double guess, Pred pred) {
+  const std::int64_t end = k_max + 1;
+  std::int64_t k = end;
+  if (std::isfinite(guess)) {
+    k = static_cast<std::int64_t>(std::clamp(std::ceil(guess), 0.0, static_cast<double>(end)));
+  }
+  const bool here = k == end || pred(k);
+  const bool before = k > 0 && pred(k - 1);
+  if (here && !before) return k;
+  std::int64_t lo = 0, hi = end;  // answer in [lo, hi]
+  if (here) {
+    hi = k - 1;  // pred(k - 1) holds
+  } else {
+    lo = k + 1;
+  }
+  while (lo < hi) {
+    const std::int64_t mid = lo + (hi - lo) / 2;
+    if (pred(mid)) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  return lo;
+}
+
+}  // namespace
+
+SampleRun owned_samples(const SampleRay& ray, const glm::vec3& lo, const glm::vec3& hi) {
+  SampleRun run{0, ray.k_max + 1};
+  for (int a = 0; a < 3 && !run.empty(); ++a) {
+    const float d = ray.u_dir[a];
+    const float o = ray.u_origin[a];
+    if (d == 0.0f) {
+      const float u = ray.position(0)[a];
+      if (!(u >= lo[a] && u < hi[a])) return {};
+      continue;
+    }
+    const auto coord = [&](std::int64_t k) { return ray.position(k)[a]; };
+    // Real-arithmetic guess of the sample number where the coordinate reaches x.
+    const auto guess = [&](float x) {
+      return (static_cast<double>(x) - o - static_cast<double>(ray.t0) * d) /
+             (static_cast<double>(ray.dt) * d);
+    };
+    std::int64_t begin = 0, end = 0;
+    if (d > 0.0f) {
+      begin =
+          first_true(ray.k_max, guess(lo[a]), [&](std::int64_t k) { return coord(k) >= lo[a]; });
+      end = first_true(ray.k_max, guess(hi[a]), [&](std::int64_t k) { return coord(k) >= hi[a]; });
+    } else {
+      begin = first_true(ray.k_max, guess(hi[a]), [&](std::int64_t k) { return coord(k) < hi[a]; });
+      end = first_true(ray.k_max, guess(lo[a]), [&](std::int64_t k) { return coord(k) < lo[a]; });
+    }
+    run.begin = std::max(run.begin, begin);
+    run.end = std::min(run.end, end);
+  }
+  if (run.empty()) return {};
+  return run;
+}
+
+}  // namespace deltacast

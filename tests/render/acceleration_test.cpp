@@ -1,0 +1,192 @@
+// The accelerations of the block ray caster: octree skipping and threads are exact (bit-identical
+// images), adaptive image-space sampling is close and never loses a thin feature.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "deltacast/block_decomposition.h"
+#include "deltacast/gaussian_field.h"
+#include "deltacast/min_max_octree.h"
+#include "deltacast/ray_caster.h"
+
+namespace deltacast {
+namespace {
+
+bool bit_identical(const Image& a, const Image& b) {
+  return a.rect() == b.rect() && a.pixels().size() == b.pixels().size() &&
+         std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Rgba)) == 0;
+}
+
+struct View {
+  std::string name;
+  CameraSpec spec;
+};
+
+std::vector<View> views(const GridInfo& grid, int w, int h) {
+  const Box3f box = grid.world_box();
+  const glm::vec3 centre = 0.5f * (box.lo + box.hi);
+  const float radius = 0.5f * glm::length(box.hi - box.lo);
+  std::vector<View> out;
+  CameraSpec s;
+  s.width_px = w;
+  s.height_px = h;
+  s.look_at = centre;
+  s.eye = centre + 1.02f * radius / std::sin(glm::radians(15.0f)) *
+                       glm::normalize(glm::vec3(0.55f, 0.45f, 1.0f));
+  out.push_back({"default", s});
+  s.eye = centre + glm::vec3(-1.1f, -0.9f, -1.3f);
+  out.push_back({"below", s});
+  s.eye = centre + glm::vec3(0.05f, -0.03f, 0.02f) * box.hi;  // inside the volume
+  s.look_at = centre + glm::vec3(0.4f, -0.2f, 0.3f);
+  s.fovy_deg = 70.0f;
+  out.push_back({"inside", s});
+  CameraSpec o;
+  o.width_px = w;
+  o.height_px = h;
+  o.orthographic = true;
+  o.ortho_height = 1.2f * (box.hi.y - box.lo.y);
+  o.look_at = centre;
+  o.eye = centre + glm::vec3(0.0f, 0.0f, 3.0f);  // axis-aligned rays: two direction components 0
+  out.push_back({"ortho-z", o});
+  o.eye = centre + glm::vec3(2.0f, -1.0f, 0.7f);
+  o.up = {0.0f, 0.0f, 1.0f};
+  out.push_back({"ortho-oblique", o});
+  return out;
+}
+
+float max_value(const VoxelBlock& v) {
+  return *std::max_element(v.values().begin(), v.values().end());
+}
+
+TransferFunction banded_tf() {
+  // Opaque only in a narrow band, transparent elsewhere: most bricks skip, edges are sharp.
+  return TransferFunction({{0.0f, {0.2f, 0.4f, 1.0f, 0.0f}},
+                           {0.30f, {0.2f, 0.4f, 1.0f, 0.0f}},
+                           {0.34f, {1.0f, 0.6f, 0.2f, 0.8f}},
+                           {0.38f, {0.2f, 0.4f, 1.0f, 0.0f}},
+                           {2.0f, {0.2f, 0.4f, 1.0f, 0.0f}}},
+                          "banded");
+}
+
+struct Case {
+  std::string name;
+  RenderSettings settings;
+};
+
+std::vector<Case> cases(float data_max) {
+  std::vector<Case> out;
+  for (float art : {1.0f, 0.98f}) {
+    for (float step : {0.5f, 1.7f}) {
+      const std::string suffix = " art " + std::to_string(art) + " step " + std::to_string(step);
+      RenderSettings s;
+      s.art_threshold = art;
+      s.step_vox = step;
+      s.mode = RenderMode::Iso;
+      for (float iso : {0.5f, 0.05f, 0.0f, data_max * 0.999f, data_max - 1e-6f, data_max}) {
+        s.iso.value = iso;
+        s.iso.opacity = 0.6f;  // rays go on through several surfaces
+        out.push_back({"iso " + std::to_string(iso) + suffix, s});
+      }
+      s.mode = RenderMode::Dvr;
+      s.tf = default_transfer_function();
+      out.push_back({"dvr default" + suffix, s});
+      s.tf = banded_tf();
+      out.push_back({"dvr banded" + suffix, s});
+    }
+  }
+  return out;
+}
+
+TEST(Octree, OnAndOffGiveBitIdenticalImages) {
+  const GridInfo grid = unit_cube_grid({45, 38, 33});
+  const GaussianField field = default_gaussian_field();
+  const Box3i all{glm::ivec3(0), grid.dims};
+  const VoxelBlock whole(grid, all, sample_field(field, grid, all));
+  const MinMaxOctree octree(whole);
+  const float data_max = max_value(whole);
+  std::uint64_t samples_on = 0, samples_off = 0;
+  for (const View& view : views(grid, 40, 32)) {
+    const Camera camera(view.spec);
+    for (Case c : cases(data_max)) {
+      c.settings.octree = false;
+      RenderStats off_stats, on_stats;
+      const Image off = render_block(camera, whole, octree, all, c.settings, &off_stats);
+      c.settings.octree = true;
+      const Image on = render_block(camera, whole, octree, all, c.settings, &on_stats);
+      EXPECT_TRUE(bit_identical(on, off)) << view.name << ", " << c.name;
+      EXPECT_LE(on_stats.samples, off_stats.samples) << view.name << ", " << c.name;
+      samples_on += on_stats.samples;
+      samples_off += off_stats.samples;
+    }
+  }
+  // Skipping must really happen on this mostly empty field.
+  EXPECT_LT(samples_on, samples_off / 2);
+}
+
+TEST(Octree, OnAndOffGiveBitIdenticalBlocks) {
+  // Blocks with ghosts: the octree covers the stored box, the caster takes the owned samples.
+  const GridInfo grid = unit_cube_grid({37, 29, 23});
+  const GaussianField field = default_gaussian_field();
+  const BlockGrid blocks = make_block_grid(grid.dims, {3, 2, 2});
+  for (const View& view : views(grid, 36, 30)) {
+    const Camera camera(view.spec);
+    for (Case c : cases(1.0f)) {
+      for (int b = 0; b < blocks.block_count(); ++b) {
+        const Box3i owned = blocks.owned(b);
+        const Box3i stored = blocks.stored(b, ghost_voxels(c.settings));
+        const VoxelBlock part(grid, stored, sample_field(field, grid, stored));
+        const MinMaxOctree octree(part);
+        c.settings.octree = false;
+        const Image off = render_block(camera, part, octree, owned, c.settings);
+        c.settings.octree = true;
+        const Image on = render_block(camera, part, octree, owned, c.settings);
+        ASSERT_TRUE(bit_identical(on, off)) << view.name << ", " << c.name << ", block " << b;
+      }
+    }
+  }
+}
+
+TEST(Threads, OneAndThreeThreadsGiveBitIdenticalImages) {
+  const GridInfo grid = unit_cube_grid({40, 36, 32});
+  const Box3i all{glm::ivec3(0), grid.dims};
+  const VoxelBlock whole(grid, all, sample_field(default_gaussian_field(), grid, all));
+  const MinMaxOctree octree(whole);
+  for (const View& view : views(grid, 57, 43)) {
+    const Camera camera(view.spec);
+    for (RenderMode mode : {RenderMode::Iso, RenderMode::Dvr}) {
+      for (bool adaptive : {false, true}) {
+        RenderSettings s;
+        s.mode = mode;
+        s.adaptive = adaptive;
+        RenderStats one_stats, three_stats;
+        s.threads = 1;
+        const Image one = render_block(camera, whole, octree, all, s, &one_stats);
+        s.threads = 3;
+        const Image three = render_block(camera, whole, octree, all, s, &three_stats);
+        EXPECT_TRUE(bit_identical(one, three)) << view.name << " adaptive " << adaptive;
+        EXPECT_EQ(one_stats.samples, three_stats.samples);
+        EXPECT_EQ(one_stats.rays_cast, three_stats.rays_cast);
+      }
+    }
+  }
+}
+
+TEST(RenderSettings, RefusesBadThreadCountAndLattice) {
+  const GridInfo grid = unit_cube_grid({8, 8, 8});
+  const Box3i all{glm::ivec3(0), grid.dims};
+  const VoxelBlock whole(grid, all, std::vector<float>(512, 0.0f));
+  const Camera camera(CameraSpec{});
+  RenderSettings s;
+  s.threads = 0;
+  EXPECT_THROW(render_block(camera, whole, all, s), UserError);
+  s.threads = 1;
+  s.adaptive = true;
+  s.adaptive_lattice_px = 6;
+  EXPECT_THROW(render_block(camera, whole, all, s), UserError);
+}
+
+}  // namespace
+}  // namespace deltacast

@@ -1,0 +1,116 @@
+#include "deltacast/min_max_octree.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "block_caster.h"
+#include "deltacast/gaussian_field.h"
+#include "deltacast/transfer_function.h"
+
+namespace deltacast {
+namespace {
+
+VoxelBlock field_block(const GridInfo& grid, const Box3i& box) {
+  return VoxelBlock(grid, box, sample_field(default_gaussian_field(), grid, box));
+}
+
+TEST(MinMaxOctree, LevelsShrinkToOneNode) {
+  const GridInfo grid = unit_cube_grid({37, 29, 9});
+  const MinMaxOctree octree(field_block(grid, {glm::ivec3(0), grid.dims}));
+  // 36 x 28 x 8 cells -> bricks 5 x 4 x 1 -> 3 x 2 x 1 -> 2 x 1 x 1 -> 1 x 1 x 1.
+  ASSERT_EQ(octree.levels(), 4);
+  EXPECT_EQ(octree.node_counts(0), glm::ivec3(5, 4, 1));
+  EXPECT_EQ(octree.node_counts(1), glm::ivec3(3, 2, 1));
+  EXPECT_EQ(octree.node_counts(3), glm::ivec3(1));
+  EXPECT_EQ(octree.node_total(), std::size_t{20 + 6 + 2 + 1});
+}
+
+TEST(MinMaxOctree, ConstantVolumeHasPointRanges) {
+  const GridInfo grid = unit_cube_grid({20, 20, 1});
+  const Box3i all{glm::ivec3(0), grid.dims};
+  const MinMaxOctree octree(
+      VoxelBlock(grid, all, std::vector<float>(static_cast<std::size_t>(all.count()), 0.25f)));
+  for (const ValueRange& r : octree.ranges()) {
+    EXPECT_EQ(r.min, 0.25f);
+    EXPECT_EQ(r.max, 0.25f);
+  }
+}
+
+// Every interpolated value at a position within reach of the block lies in the range of the node
+// that holds its cell, at every level: what makes skipping exact.
+TEST(MinMaxOctree, RangesBoundEveryInterpolatedValue) {
+  const GridInfo grid = unit_cube_grid({41, 35, 30});
+  for (const Box3i& box : {Box3i{glm::ivec3(0), grid.dims}, Box3i{{7, 3, 11}, {30, 35, 26}}}) {
+    const VoxelBlock voxels = field_block(grid, box);
+    const MinMaxOctree octree(voxels);
+    const detail::CellSampler sampler(voxels);
+    std::mt19937 rng(7);
+    const glm::vec3 lo = glm::vec3(box.lo) - (box.lo == glm::ivec3(0) ? 0.5f : 0.0f);
+    const glm::vec3 hi = glm::vec3(box.hi - 1) + (box.hi == grid.dims ? 0.5f : 0.0f);
+    for (int i = 0; i < 20000; ++i) {
+      glm::vec3 u;
+      for (int a = 0; a < 3; ++a) {
+        u[a] = std::uniform_real_distribution<float>(lo[a], std::nextafter(hi[a], lo[a]))(rng);
+      }
+      glm::vec3 f;
+      const glm::ivec3 cell = sampler.cell(u, &f);
+      const float v = sampler.at(cell, f);
+      EXPECT_EQ(v, voxels.sample_index(u));  // the fast path reads exactly what VoxelBlock does
+      for (int level = 0; level < octree.levels(); ++level) {
+        const glm::ivec3 node = (cell - box.lo) >> (MinMaxOctree::kBrickShift + level);
+        ASSERT_TRUE(glm::all(glm::lessThan(node, octree.node_counts(level))));
+        const ValueRange r = octree.range(level, node);
+        ASSERT_LE(r.min, v);
+        ASSERT_GE(r.max, v);
+        // The node's world box holds the position.
+        const Box3f w = octree.node_world_box(grid, level, node);
+        const glm::vec3 p = grid.origin + (u + 0.5f) * grid.spacing;
+        ASSERT_TRUE(glm::all(glm::lessThanEqual(w.lo, p)) && glm::all(glm::lessThanEqual(p, w.hi)));
+      }
+    }
+  }
+}
+
+TEST(StepTable, TransparentOverMeansLookupIsExactlyZero) {
+  // Opacity zero up to 0.3, then a ramp, zero again from 0.7.
+  const TransferFunction tf({{0.0f, {0.5f, 0.5f, 0.5f, 0.0f}},
+                             {0.3f, {0.5f, 0.5f, 0.5f, 0.0f}},
+                             {0.5f, {1.0f, 0.5f, 0.0f, 0.6f}},
+                             {0.7f, {0.5f, 0.5f, 0.5f, 0.0f}},
+                             {1.0f, {0.5f, 0.5f, 0.5f, 0.0f}}},
+                            "test");
+  const StepTable table(tf, 0.01f, 0.02f, 64);
+  EXPECT_TRUE(table.transparent_over(-5.0f, 0.25f));
+  EXPECT_FALSE(table.transparent_over(0.25f, 0.5f));
+  EXPECT_TRUE(table.transparent_over(0.75f, 3.0f));
+  EXPECT_FALSE(table.transparent_over(0.2f, 0.8f));
+  EXPECT_FALSE(table.transparent_over(0.5f, 0.4f));  // empty range
+  // Sweep: every claim of transparency holds at every value in the range, and every range that
+  // is not transparent has a value with a non-zero lookup.
+  std::vector<float> values;
+  for (int i = -20; i <= 1020; ++i) values.push_back(static_cast<float>(i) / 1000.0f);
+  for (std::size_t a = 0; a < values.size(); a += 7) {
+    for (std::size_t b = a; b < values.size(); b += 5) {
+      bool zero = true;
+      for (std::size_t i = a; i <= b; ++i)
+        zero = zero && table.lookup(values[i]) == glm::vec4(0.0f);
+      if (table.transparent_over(values[a], values[b])) {
+        ASSERT_TRUE(zero) << values[a] << " .. " << values[b];
+      }
+      if (!zero) {
+        ASSERT_FALSE(table.transparent_over(values[a], values[b]));
+      }
+    }
+  }
+  // Interpolation reaches past the transfer function's transparent range: with 64 entries, the
+  // entries at 18/63 (opacity 0) and 19/63 (> 0.3, opacity > 0) blend for values in between, so
+  // the table, not the function, must decide.
+  const float between = 0.295f;
+  EXPECT_TRUE(tf.transparent_over(0.0f, between));
+  EXPECT_NE(table.lookup(between).a, 0.0f);
+  EXPECT_FALSE(table.transparent_over(0.0f, between));
+}
+
+}  // namespace
+}  // namespace deltacast
