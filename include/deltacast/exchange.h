@@ -22,7 +22,8 @@ ExchangeMethod parse_exchange_method(std::string_view text);
 std::string_view to_string(ExchangeMethod method);
 
 // What one rank's redistribution moved. Only the fragments count here, not the small allgather of
-// rectangles that precedes them; bytes are wire bytes (header + 16 per pixel, wire_format.h).
+// rectangles that precedes them; bytes are wire bytes in the exchange's pixel format (32-byte
+// header + wire_pixel_bytes(format) per pixel, wire_format.h).
 struct ExchangeStats {
   std::uint64_t bytes_sent = 0;        // to other ranks, read from the communicator's counters
   std::uint64_t messages_sent = 0;     // to other ranks, ditto
@@ -39,8 +40,13 @@ struct ExchangeStats {
 // tells every receiver exactly which (block, region, rect) fragments to expect, and a received set
 // that differs throws InternalError. Returns this rank's fragments sorted by (region, block);
 // both methods return identical fragments. `stats` may be null.
+//
+// Pixels travel in `format` (every rank must pass the same one) and come back as float32 holding
+// exactly wire_rounded(pixel, format). The fragments a rank keeps for its own regions are rounded
+// the same way, so the composited frame does not depend on which rank owns which region.
 std::vector<Fragment> redistribute(Communicator& comm, const LocalImage& mine,
                                    const RegionGrid& grid, const std::vector<int>& owner,
-                                   ExchangeMethod method, ExchangeStats* stats);
+                                   ExchangeMethod method, ExchangeStats* stats,
+                                   WirePixelFormat format = WirePixelFormat::Float32);
 
 }  // namespace deltacast

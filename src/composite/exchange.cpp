@@ -46,7 +46,7 @@ struct Plan {
 };
 
 Plan plan_receives(const std::vector<PeerRect>& rects, const RegionGrid& grid,
-                   const std::vector<int>& owner, int me) {
+                   const std::vector<int>& owner, int me, WirePixelFormat format) {
   Plan plan;
   plan.from.resize(rects.size());
   plan.bytes_from.assign(rects.size(), 0);
@@ -56,7 +56,7 @@ Plan plan_receives(const std::vector<PeerRect>& rects, const RegionGrid& grid,
       if (owner[static_cast<std::size_t>(region)] != me) continue;
       const Rect r = intersect(rects[source].rect, grid.rect(region));
       plan.from[source].push_back(Expected{rects[source].block, region, r});
-      plan.bytes_from[source] += fragment_wire_bytes(r);
+      plan.bytes_from[source] += fragment_wire_bytes(r, format);
     }
   }
   return plan;
@@ -145,7 +145,8 @@ std::string_view to_string(ExchangeMethod method) {
 
 std::vector<Fragment> redistribute(Communicator& comm, const LocalImage& mine,
                                    const RegionGrid& grid, const std::vector<int>& owner,
-                                   ExchangeMethod method, ExchangeStats* stats) {
+                                   ExchangeMethod method, ExchangeStats* stats,
+                                   WirePixelFormat format) {
   const int me = comm.rank();
   const auto ranks = static_cast<std::size_t>(comm.size());
   DELTACAST_CHECK_EQ(owner.size(), static_cast<std::size_t>(grid.count()));
@@ -157,7 +158,7 @@ std::vector<Fragment> redistribute(Communicator& comm, const LocalImage& mine,
 
   const std::vector<PeerRect> rects = allgather_rects(comm, mine);
   DELTACAST_CHECK(rects[static_cast<std::size_t>(me)].rect == my_rect);
-  const Plan plan = plan_receives(rects, grid, owner, me);
+  const Plan plan = plan_receives(rects, grid, owner, me, format);
 
   ExchangeStats local;
   local.bytes_to.assign(ranks, 0);
@@ -170,12 +171,15 @@ std::vector<Fragment> redistribute(Communicator& comm, const LocalImage& mine,
     if (dest == me) {
       Fragment kept{mine.block, region, Image(r)};
       for (int y = r.y0; y < r.y1; ++y) {
-        for (int x = r.x0; x < r.x1; ++x) kept.image.at(x, y) = mine.image.at(x, y);
+        for (int x = r.x0; x < r.x1; ++x) {
+          kept.image.at(x, y) = wire_rounded(mine.image.at(x, y), format);
+        }
       }
       fragments.push_back(std::move(kept));
-      local.bytes_kept_local += fragment_wire_bytes(r);
+      local.bytes_kept_local += fragment_wire_bytes(r, format);
     } else {
-      append_fragment(out[static_cast<std::size_t>(dest)], mine.block, region, mine.image, r);
+      append_fragment(out[static_cast<std::size_t>(dest)], mine.block, region, mine.image, r,
+                      format);
       local.pixels_sent += static_cast<std::uint64_t>(r.area());
       ++local.fragments_sent;
     }
@@ -195,7 +199,7 @@ std::vector<Fragment> redistribute(Communicator& comm, const LocalImage& mine,
 
   for (std::size_t source = 0; source < ranks; ++source) {
     if (static_cast<int>(source) == me) continue;
-    std::vector<Fragment> got = decode_fragments(parts[source]);
+    std::vector<Fragment> got = decode_fragments(parts[source], format);
     check_received(got, plan.from[source], static_cast<int>(source));
     for (Fragment& f : got) fragments.push_back(std::move(f));
   }

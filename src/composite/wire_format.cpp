@@ -1,6 +1,7 @@
 #include "deltacast/wire_format.h"
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -12,7 +13,8 @@ static_assert(std::endian::native == std::endian::little,
 static_assert(sizeof(Rgba) == kFragmentPixelBytes, "Rgba must be four packed floats");
 
 struct Header {
-  std::uint32_t magic;
+  std::uint16_t magic;
+  std::uint8_t version, format;
   std::int32_t block, region, x0, y0, x1, y1;
   std::uint32_t pixel_count;
 };
@@ -22,34 +24,195 @@ static_assert(sizeof(Header) == kFragmentHeaderBytes);
   throw InternalError("corrupt fragment message at byte " + std::to_string(offset) + ": " + what);
 }
 
+// Rounds m >> shift (shift in [1, 31]) to nearest, ties to even.
+std::uint32_t shift_right_rounded(std::uint32_t m, int shift) {
+  const std::uint32_t kept = m >> shift;
+  const std::uint32_t rest = m & ((1u << shift) - 1u);
+  const std::uint32_t halfway = 1u << (shift - 1);
+  return kept + ((rest > halfway || (rest == halfway && (kept & 1u) != 0u)) ? 1u : 0u);
+}
+
+void encode_row(std::byte* out, const Rgba* pixels, std::size_t count, WirePixelFormat format) {
+  switch (format) {
+    case WirePixelFormat::Float32:
+      std::memcpy(out, pixels, count * sizeof(Rgba));
+      return;
+    case WirePixelFormat::Half:
+      for (std::size_t i = 0; i < count; ++i) {
+        const Rgba& p = pixels[i];
+        const std::uint16_t h[4] = {half_from_float(p.r), half_from_float(p.g),
+                                    half_from_float(p.b), half_from_float(p.a)};
+        std::memcpy(out + i * sizeof h, h, sizeof h);
+      }
+      return;
+    case WirePixelFormat::Unorm8:
+      for (std::size_t i = 0; i < count; ++i) {
+        const Rgba& p = pixels[i];
+        const std::uint8_t q[4] = {unorm8_from_float(p.r), unorm8_from_float(p.g),
+                                   unorm8_from_float(p.b), unorm8_from_float(p.a)};
+        std::memcpy(out + i * sizeof q, q, sizeof q);
+      }
+      return;
+  }
+  DELTACAST_CHECK(false);
+}
+
+void decode_pixels(Rgba* pixels, const std::byte* in, std::size_t count, WirePixelFormat format) {
+  switch (format) {
+    case WirePixelFormat::Float32:
+      std::memcpy(pixels, in, count * sizeof(Rgba));
+      return;
+    case WirePixelFormat::Half:
+      for (std::size_t i = 0; i < count; ++i) {
+        std::uint16_t h[4];
+        std::memcpy(h, in + i * sizeof h, sizeof h);
+        pixels[i] = {float_from_half(h[0]), float_from_half(h[1]), float_from_half(h[2]),
+                     float_from_half(h[3])};
+      }
+      return;
+    case WirePixelFormat::Unorm8:
+      for (std::size_t i = 0; i < count; ++i) {
+        std::uint8_t q[4];
+        std::memcpy(q, in + i * sizeof q, sizeof q);
+        pixels[i] = {float_from_unorm8(q[0]), float_from_unorm8(q[1]), float_from_unorm8(q[2]),
+                     float_from_unorm8(q[3])};
+      }
+      return;
+  }
+  DELTACAST_CHECK(false);
+}
+
+bool known_format(std::uint8_t code) {
+  return code <= static_cast<std::uint8_t>(WirePixelFormat::Unorm8);
+}
+
 }  // namespace
 
-std::size_t fragment_wire_bytes(const Rect& rect) {
+WirePixelFormat parse_wire_pixel_format(std::string_view text) {
+  if (text == "float32") return WirePixelFormat::Float32;
+  if (text == "half") return WirePixelFormat::Half;
+  if (text == "unorm8") return WirePixelFormat::Unorm8;
+  throw UserError("wire pixel format '" + std::string(text) +
+                  "' is not known: use float32, half or unorm8");
+}
+
+std::string_view to_string(WirePixelFormat format) {
+  switch (format) {
+    case WirePixelFormat::Float32:
+      return "float32";
+    case WirePixelFormat::Half:
+      return "half";
+    case WirePixelFormat::Unorm8:
+      return "unorm8";
+  }
+  return "unknown";
+}
+
+std::size_t wire_pixel_bytes(WirePixelFormat format) {
+  switch (format) {
+    case WirePixelFormat::Float32:
+      return 16;
+    case WirePixelFormat::Half:
+      return 8;
+    case WirePixelFormat::Unorm8:
+      return 4;
+  }
+  DELTACAST_CHECK(false);
+  return 0;
+}
+
+std::uint16_t half_from_float(float x) {
+  const auto bits = std::bit_cast<std::uint32_t>(x);
+  const auto sign = static_cast<std::uint16_t>((bits >> 16) & 0x8000u);
+  const std::uint32_t magnitude = bits & 0x7FFFFFFFu;
+  const auto with_sign = [sign](std::uint32_t h) { return static_cast<std::uint16_t>(sign | h); };
+  if (magnitude > 0x7F800000u) {
+    // NaN: keep the top payload bits and force the quiet bit so the payload never becomes 0.
+    return with_sign(0x7E00u | ((magnitude >> 13) & 0x3FFu));
+  }
+  // 65520 = 65504 + half an ulp: the tie rounds to the even neighbour, which is infinity.
+  if (magnitude >= 0x477FF000u) return with_sign(0x7C00u);
+  if (magnitude >= 0x38800000u) {  // >= 2^-14: a normal half
+    // Rebiasing the exponent (127 -> 15) is a subtraction on the whole field; a carry out of the
+    // mantissa while rounding correctly bumps the exponent.
+    return with_sign(shift_right_rounded(magnitude - (112u << 23), 13));
+  }
+  // Subnormal half: the value in units of 2^-24, from the float's significand with its hidden bit.
+  // Up to 2^-25 (the tie between 0 and 2^-24 goes to the even 0) everything rounds to zero.
+  if (magnitude <= 0x33000000u) return sign;
+  const std::uint32_t exponent = magnitude >> 23;  // in [102, 112]
+  const std::uint32_t significand = (magnitude & 0x7FFFFFu) | 0x800000u;
+  return with_sign(shift_right_rounded(significand, static_cast<int>(126u - exponent)));
+}
+
+float float_from_half(std::uint16_t h) {
+  const std::uint32_t sign = (std::uint32_t{h} & 0x8000u) << 16;
+  const std::uint32_t exponent = (std::uint32_t{h} >> 10) & 0x1Fu;
+  const std::uint32_t mantissa = std::uint32_t{h} & 0x3FFu;
+  if (exponent == 0x1Fu) return std::bit_cast<float>(sign | 0x7F800000u | (mantissa << 13));
+  if (exponent == 0) {
+    // Zero or subnormal: mantissa * 2^-24, exact in float (a power-of-two scaling of <= 10 bits).
+    const float magnitude = static_cast<float>(mantissa) * 0x1p-24f;
+    return sign != 0 ? -magnitude : magnitude;
+  }
+  return std::bit_cast<float>(sign | ((exponent + 112u) << 23) | (mantissa << 13));
+}
+
+std::uint8_t unorm8_from_float(float x) {
+  if (!(x > 0.0f)) return 0;  // also NaN
+  if (x >= 1.0f) return 255;
+  // In double, 255 * x is exact, so the rounding below is the only one.
+  return static_cast<std::uint8_t>(std::floor(double{x} * 255.0 + 0.5));
+}
+
+float float_from_unorm8(std::uint8_t q) {
+  return static_cast<float>(q) / 255.0f;
+}
+
+Rgba wire_rounded(const Rgba& p, WirePixelFormat format) {
+  if (format == WirePixelFormat::Float32) return p;
+  Rgba out;
+  std::byte bytes[sizeof(Rgba)];
+  encode_row(bytes, &p, 1, format);
+  decode_pixels(&out, bytes, 1, format);
+  return out;
+}
+
+std::size_t fragment_wire_bytes(const Rect& rect, WirePixelFormat format) {
   DELTACAST_CHECK(!rect.empty());
-  return kFragmentHeaderBytes + static_cast<std::size_t>(rect.area()) * kFragmentPixelBytes;
+  return kFragmentHeaderBytes + static_cast<std::size_t>(rect.area()) * wire_pixel_bytes(format);
 }
 
 void append_fragment(std::vector<std::byte>& out, int block, int region, const Image& source,
-                     const Rect& rect) {
+                     const Rect& rect, WirePixelFormat format) {
   DELTACAST_CHECK(!rect.empty());
   DELTACAST_CHECK(intersect(rect, source.rect()) == rect);
   DELTACAST_CHECK_GE(region, 0);
   DELTACAST_CHECK_LE(rect.area(), std::int64_t{UINT32_MAX});
-  const Header header{kFragmentMagic, block,   region,  rect.x0,
-                      rect.y0,        rect.x1, rect.y1, static_cast<std::uint32_t>(rect.area())};
+  const Header header{kFragmentMagic,
+                      kFragmentVersion,
+                      static_cast<std::uint8_t>(format),
+                      block,
+                      region,
+                      rect.x0,
+                      rect.y0,
+                      rect.x1,
+                      rect.y1,
+                      static_cast<std::uint32_t>(rect.area())};
   const std::size_t start = out.size();
-  out.resize(start + fragment_wire_bytes(rect));
+  out.resize(start + fragment_wire_bytes(rect, format));
   std::byte* p = out.data() + start;
   std::memcpy(p, &header, sizeof header);
   p += sizeof header;
-  const std::size_t row_bytes = static_cast<std::size_t>(rect.width()) * kFragmentPixelBytes;
+  const auto width = static_cast<std::size_t>(rect.width());
+  const std::size_t row_bytes = width * wire_pixel_bytes(format);
   for (int y = rect.y0; y < rect.y1; ++y) {
-    std::memcpy(p, &source.at(rect.x0, y), row_bytes);
+    encode_row(p, &source.at(rect.x0, y), width, format);
     p += row_bytes;
   }
 }
 
-std::vector<Fragment> decode_fragments(std::span<const std::byte> bytes) {
+std::vector<Fragment> decode_fragments(std::span<const std::byte> bytes, WirePixelFormat expected) {
   std::vector<Fragment> fragments;
   std::size_t offset = 0;
   while (offset < bytes.size()) {
@@ -58,6 +221,17 @@ std::vector<Fragment> decode_fragments(std::span<const std::byte> bytes) {
     Header h;
     std::memcpy(&h, bytes.data() + offset, sizeof h);
     if (h.magic != kFragmentMagic) corrupt(offset, "bad magic " + std::to_string(h.magic));
+    if (h.version != kFragmentVersion) {
+      corrupt(offset, "version " + std::to_string(h.version) + ", expected " +
+                          std::to_string(kFragmentVersion));
+    }
+    if (!known_format(h.format))
+      corrupt(offset, "unknown pixel format " + std::to_string(h.format));
+    const auto format = static_cast<WirePixelFormat>(h.format);
+    if (format != expected) {
+      corrupt(offset, "pixel format " + std::string(to_string(format)) + ", expected " +
+                          std::string(to_string(expected)));
+    }
     if (h.region < 0) corrupt(offset, "negative region " + std::to_string(h.region));
     // In 64 bits: a corrupt rect must not overflow Rect::width() before it is rejected.
     const std::int64_t width = std::int64_t{h.x1} - h.x0, height = std::int64_t{h.y1} - h.y0;
@@ -68,11 +242,11 @@ std::vector<Fragment> decode_fragments(std::span<const std::byte> bytes) {
     if (width * height != std::int64_t{h.pixel_count}) {
       corrupt(offset, "pixel count " + std::to_string(h.pixel_count) + " does not match the rect");
     }
-    const std::size_t pixel_bytes = std::size_t{h.pixel_count} * kFragmentPixelBytes;
+    const std::size_t pixel_bytes = std::size_t{h.pixel_count} * wire_pixel_bytes(format);
     offset += kFragmentHeaderBytes;
     if (bytes.size() - offset < pixel_bytes) corrupt(offset, "message ends inside the pixels");
     Fragment f{h.block, h.region, Image(rect)};
-    std::memcpy(f.image.pixels().data(), bytes.data() + offset, pixel_bytes);
+    decode_pixels(f.image.pixels().data(), bytes.data() + offset, h.pixel_count, format);
     offset += pixel_bytes;
     fragments.push_back(std::move(f));
   }

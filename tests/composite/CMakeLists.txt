@@ -5,6 +5,7 @@ deltacast_add_unit_test(NAME composite_test
     visibility_test.cpp
     over_test.cpp
     wire_format_test.cpp
+    wire_pixel_format_test.cpp
     serial_communicator_test.cpp
     compositing_test.cpp
   LIBS deltacast::composite)

@@ -1,6 +1,7 @@
 #include "deltacast/compositing.h"
 
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -67,24 +68,31 @@ TEST(SerialPipeline, RedistributeCompositeGatherReproducesTheLocalImage) {
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   for (Rgba& p : mine.image.pixels()) p = {unit(rng) * 0.5f, 0.25f, 0, 0.5f};
   const auto owner = assign_regions(grid, 1, Assignment::Random, 1);
-  for (ExchangeMethod method : {ExchangeMethod::Alltoallv, ExchangeMethod::PointToPoint}) {
-    SerialCommunicator comm;
-    ExchangeStats stats;
-    const auto fragments = redistribute(comm, mine, grid, owner, method, &stats);
-    EXPECT_EQ(stats.bytes_sent, 0u);
-    EXPECT_EQ(stats.messages_sent, 0u);
-    EXPECT_EQ(stats.pixels_sent, 0u);
-    EXPECT_EQ(stats.bytes_to, (std::vector<std::uint64_t>{0}));
-    std::uint64_t kept = 0;
-    for (const Fragment& f : fragments) kept += fragment_wire_bytes(f.image.rect());
-    EXPECT_EQ(stats.bytes_kept_local, kept);
-    const Image frame =
-        gather(comm, grid, owner, composite(fragments, regions_of(owner, 0), grid, {0}));
-    ASSERT_EQ(frame.rect(), grid.screen());
-    for (int y = 0; y < grid.height_px; ++y) {
-      for (int x = 0; x < grid.width_px; ++x) {
-        const Rgba expected = mine.image.rect().contains(x, y) ? mine.image.at(x, y) : Rgba{};
-        ASSERT_EQ(frame.at(x, y), expected) << x << "," << y;
+  // On one rank every fragment is kept local; it is still rounded through the wire format, so
+  // the frame does not depend on which rank owns a region.
+  for (WirePixelFormat format :
+       {WirePixelFormat::Float32, WirePixelFormat::Half, WirePixelFormat::Unorm8}) {
+    for (ExchangeMethod method : {ExchangeMethod::Alltoallv, ExchangeMethod::PointToPoint}) {
+      SCOPED_TRACE(std::string(to_string(format)) + " " + std::string(to_string(method)));
+      SerialCommunicator comm;
+      ExchangeStats stats;
+      const auto fragments = redistribute(comm, mine, grid, owner, method, &stats, format);
+      EXPECT_EQ(stats.bytes_sent, 0u);
+      EXPECT_EQ(stats.messages_sent, 0u);
+      EXPECT_EQ(stats.pixels_sent, 0u);
+      EXPECT_EQ(stats.bytes_to, (std::vector<std::uint64_t>{0}));
+      std::uint64_t kept = 0;
+      for (const Fragment& f : fragments) kept += fragment_wire_bytes(f.image.rect(), format);
+      EXPECT_EQ(stats.bytes_kept_local, kept);
+      const Image frame =
+          gather(comm, grid, owner, composite(fragments, regions_of(owner, 0), grid, {0}));
+      ASSERT_EQ(frame.rect(), grid.screen());
+      for (int y = 0; y < grid.height_px; ++y) {
+        for (int x = 0; x < grid.width_px; ++x) {
+          const Rgba expected =
+              mine.image.rect().contains(x, y) ? wire_rounded(mine.image.at(x, y), format) : Rgba{};
+          ASSERT_EQ(frame.at(x, y), expected) << x << "," << y;
+        }
       }
     }
   }

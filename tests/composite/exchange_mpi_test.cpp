@@ -3,6 +3,7 @@
 // is reduced: the process exits non-zero on every rank if any rank found a failure.
 #include <mpi.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -110,7 +111,47 @@ bool same_fragments(const std::vector<Fragment>& a, const std::vector<Fragment>&
   return true;
 }
 
-void check_case(Communicator& comm, const Case& c, Verdict& v) {
+// Bytes per pixel of each format, written out here rather than asked of the library.
+std::uint64_t counted_pixel_bytes(WirePixelFormat format) {
+  switch (format) {
+    case WirePixelFormat::Float32:
+      return 16;
+    case WirePixelFormat::Half:
+      return 8;
+    case WirePixelFormat::Unorm8:
+      return 4;
+  }
+  return 0;
+}
+
+// Error of one channel of one fragment after the wire, for channels in [0, 1]: half keeps 11
+// significant bits, so below 1 the error is at most half an ulp of [0.5, 1), 2^-12; unorm8
+// rounds to steps of 1/255, at most 1/510 plus half a float ulp.
+double channel_error_bound(WirePixelFormat format) {
+  switch (format) {
+    case WirePixelFormat::Float32:
+      return 0;
+    case WirePixelFormat::Half:
+      return 0x1p-12;
+    case WirePixelFormat::Unorm8:
+      return 1.0 / 510.0 + 0x1p-25;
+  }
+  return 0;
+}
+
+// How the per-fragment error d accumulates over the n fragments composited at a pixel. The
+// frame is C = sum_i c_i T_i with T_i = prod_{j<i} (1 - a_j). Replace the exact fragments by the
+// rounded ones one at a time, front to back: changing fragment m alone, with the ones in front
+// already rounded (transmittance T' in [0, 1], as rounded alphas stay in [0, 1]) and the ones
+// behind exact (their composite B in [0, 1]), changes
+//   colour by T' (dc_m - da_m B), at most 2d (d for the backmost fragment, where B = 0);
+//   alpha  by T' da_m (1 - B_a),  at most d.
+// So colour is within (2n - 1) d and alpha within n d. The colour bound is reached when a
+// fragment's colour rounds up and its alpha rounds down in front of a bright opaque back, so
+// n d alone does not bound colour. Float32 compositing adds its own rounding on top.
+constexpr double kFloatSlack = 1e-6;
+
+void check_case(Communicator& comm, const Case& c, WirePixelFormat format, Verdict& v) {
   const int me = comm.rank(), n = comm.size();
   const RegionGrid grid = make_region_grid(c.width_px, c.height_px, c.region_px);
   const std::vector<int> owner = assign_regions(grid, n, c.assignment, c.seed);
@@ -119,13 +160,15 @@ void check_case(Communicator& comm, const Case& c, Verdict& v) {
 
   // Bytes this rank must send, counted from the rects over every region, not through the
   // library's region enumeration.
+  const std::uint64_t pixel_bytes = counted_pixel_bytes(format);
   std::vector<std::uint64_t> expected_to(static_cast<std::size_t>(n), 0);
   std::uint64_t expected_pixels = 0, expected_local = 0;
   for (int region = 0; region < grid.count(); ++region) {
     const Rect r = intersect(mine.image.rect(), grid.rect(region));
     if (r.empty()) continue;
     const int o = owner[static_cast<std::size_t>(region)];
-    const std::uint64_t bytes = kFragmentHeaderBytes + 16u * static_cast<std::uint64_t>(r.area());
+    const std::uint64_t bytes =
+        kFragmentHeaderBytes + pixel_bytes * static_cast<std::uint64_t>(r.area());
     if (o == me) {
       expected_local += bytes;
     } else {
@@ -140,9 +183,10 @@ void check_case(Communicator& comm, const Case& c, Verdict& v) {
 
   std::vector<Fragment> first;
   for (ExchangeMethod method : {ExchangeMethod::Alltoallv, ExchangeMethod::PointToPoint}) {
-    const std::string what = c.name() + " " + std::string(to_string(method));
+    const std::string what =
+        c.name() + " " + std::string(to_string(method)) + " " + std::string(to_string(format));
     ExchangeStats stats;
-    std::vector<Fragment> fragments = redistribute(comm, mine, grid, owner, method, &stats);
+    std::vector<Fragment> fragments = redistribute(comm, mine, grid, owner, method, &stats, format);
     v.expect(stats.bytes_sent == expected_bytes,
              what + ": bytes sent " + std::to_string(stats.bytes_sent) + " vs counted " +
                  std::to_string(expected_bytes));
@@ -164,30 +208,56 @@ void check_case(Communicator& comm, const Case& c, Verdict& v) {
       v.expect(frame.empty(), what + ": non-root gather result not empty");
       continue;
     }
-    // The oracle: every rank's image regenerated, blended per pixel front to back.
+    // The oracles: every rank's image regenerated and blended per pixel front to back, once as
+    // rendered and once rounded through the format (which the exchange must match to float
+    // rounding); and how many fragments cover each pixel.
     std::vector<int> order(static_cast<std::size_t>(n));
     for (int b = 0; b < n; ++b)
       order[static_cast<std::size_t>(visibility[static_cast<std::size_t>(b)])] = b;
-    Image oracle(grid.screen());
+    Image oracle(grid.screen()), rounded_oracle(grid.screen());
+    std::vector<int> depth(oracle.pixels().size(), 0);
     for (int b : order) {
       const LocalImage other = synthetic_image(b, c.width_px, c.height_px, c.seed, 0.4);
       const Rect& r = other.image.rect();
       for (int y = r.y0; y < r.y1; ++y) {
-        for (int x = r.x0; x < r.x1; ++x)
+        for (int x = r.x0; x < r.x1; ++x) {
           oracle.at(x, y) = over(oracle.at(x, y), other.image.at(x, y));
+          rounded_oracle.at(x, y) =
+              over(rounded_oracle.at(x, y), wire_rounded(other.image.at(x, y), format));
+          ++depth[oracle.offset(x, y)];
+        }
       }
     }
     v.expect(frame.rect() == grid.screen(), what + ": frame rect");
     if (!(frame.rect() == grid.screen())) continue;
-    float worst = 0;
+    const double d = channel_error_bound(format);
+    double worst_rounded = 0, worst_excess = 0;
+    int max_depth = 0;
     for (std::size_t i = 0; i < oracle.pixels().size(); ++i) {
       const Rgba& p = frame.pixels()[i];
       const Rgba& q = oracle.pixels()[i];
-      worst = std::max({worst, std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b),
-                        std::abs(p.a - q.a)});
+      const Rgba& w = rounded_oracle.pixels()[i];
+      const double k = depth[i];
+      max_depth = std::max(max_depth, depth[i]);
+      const double colour_bound = k == 0 ? 0 : (2 * k - 1) * d + kFloatSlack;
+      const double alpha_bound = k * d + kFloatSlack;
+      const auto excess = [](float a, float b, double bound) {
+        return std::abs(double{a} - double{b}) - bound;
+      };
+      worst_excess =
+          std::max({worst_excess, excess(p.r, q.r, colour_bound), excess(p.g, q.g, colour_bound),
+                    excess(p.b, q.b, colour_bound), excess(p.a, q.a, alpha_bound)});
+      worst_rounded =
+          std::max({worst_rounded, double{std::abs(p.r - w.r)}, double{std::abs(p.g - w.g)},
+                    double{std::abs(p.b - w.b)}, double{std::abs(p.a - w.a)}});
     }
-    v.expect(worst <= 1e-6f,
-             what + ": frame differs from the serial oracle by " + std::to_string(worst));
+    v.expect(worst_excess <= 0,
+             what + ": frame exceeds the error bound against the serial oracle by " +
+                 std::to_string(worst_excess) + " (up to " + std::to_string(max_depth) +
+                 " fragments a pixel)");
+    v.expect(worst_rounded <= kFloatSlack,
+             what + ": frame differs from the rounded serial oracle by " +
+                 std::to_string(worst_rounded));
   }
 }
 
@@ -272,7 +342,10 @@ int run() {
       }
     }
   }
-  for (const Case& c : cases) check_case(*comm, c, v);
+  for (WirePixelFormat format :
+       {WirePixelFormat::Float32, WirePixelFormat::Half, WirePixelFormat::Unorm8}) {
+    for (const Case& c : cases) check_case(*comm, c, format, v);
+  }
 
   // A frame of zero pixels (the paper's redistribution-only test program) moves the same bytes.
   {
