@@ -67,7 +67,7 @@ struct RenderSettings {
   bool octree = true;         // min/max octree skipping (exact)
   bool adaptive = false;      // adaptive image-space sampling (approximate)
   // Largest difference of a premultiplied channel between a leaf triangle's corners.
-  float adaptive_tolerance = 0.02f;
+  float adaptive_tolerance = 0.05f;
   int adaptive_lattice_px = 8;  // coarse lattice spacing, a power of two in [1, 64]
   int threads = 1;              // worker threads in this rank, >= 1
 };

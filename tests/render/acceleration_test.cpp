@@ -190,3 +190,83 @@ TEST(RenderSettings, RefusesBadThreadCountAndLattice) {
 
 }  // namespace
 }  // namespace deltacast
+
+namespace deltacast {
+namespace {
+
+double psnr_db(const Image& a, const Image& b) {
+  double se = 0.0;
+  for (std::size_t i = 0; i < a.pixels().size(); ++i) {
+    const Rgba p = a.pixels()[i], q = b.pixels()[i];
+    for (float d : {p.r - q.r, p.g - q.g, p.b - q.b, p.a - q.a}) se += double{d} * double{d};
+  }
+  const double mse = se / (4.0 * static_cast<double>(a.pixels().size()));
+  return mse > 0.0 ? 10.0 * std::log10(1.0 / mse) : 1e9;
+}
+
+CameraSpec default_view(const GridInfo& grid, int px) {
+  return views(grid, px, px)[0].spec;
+}
+
+TEST(Adaptive, SmoothViewKeepsPsnrWithFewerRays) {
+  const GridInfo grid = unit_cube_grid({96, 96, 96});
+  const Box3i all{glm::ivec3(0), grid.dims};
+  const VoxelBlock whole(grid, all, sample_field(default_gaussian_field(), grid, all));
+  const MinMaxOctree octree(whole);
+  const Camera camera(default_view(grid, 256));
+  RenderSettings s;
+  s.mode = RenderMode::Dvr;
+  RenderStats full_stats, adaptive_stats;
+  const Image full = render_block(camera, whole, octree, all, s, &full_stats);
+  s.adaptive = true;
+  const Image adaptive = render_block(camera, whole, octree, all, s, &adaptive_stats);
+  EXPECT_EQ(full_stats.rays_cast, full_stats.pixels);
+  EXPECT_EQ(adaptive_stats.pixels, full_stats.pixels);
+  const double psnr = psnr_db(full, adaptive);
+  const double ray_fraction =
+      static_cast<double>(adaptive_stats.rays_cast) / static_cast<double>(full_stats.rays_cast);
+  EXPECT_GE(psnr, 40.0);
+  EXPECT_LT(ray_fraction, 0.6);
+  std::printf("dvr 96^3 256^2: PSNR %.1f dB with %.1f%% of the rays\n", psnr, 100.0 * ray_fraction);
+}
+
+// A thin line and a small blob in empty space, far narrower on screen than the coarse lattice:
+// every pixel full sampling shows must stay non-empty.
+TEST(Adaptive, ThinFeaturesAreNeverMissed) {
+  const GridInfo grid = unit_cube_grid({80, 72, 64});
+  GaussianField field;
+  field.lines.push_back({{0.1f, 0.2f, 0.5f}, {0.9f, 0.75f, 0.45f}, 1.0f, 0.008f});
+  field.points.push_back({{0.3f, 0.7f, 0.6f}, 1.0f, 0.01f});
+  const Box3i all{glm::ivec3(0), grid.dims};
+  const VoxelBlock whole(grid, all, sample_field(field, grid, all));
+  const MinMaxOctree octree(whole);
+  for (const View& view : views(grid, 160, 128)) {
+    const Camera camera(view.spec);
+    for (RenderMode mode : {RenderMode::Iso, RenderMode::Dvr}) {
+      RenderSettings s;
+      s.mode = mode;
+      s.iso.value = 0.5f;
+      const Image full = render_block(camera, whole, octree, all, s);
+      s.adaptive = true;
+      s.adaptive_lattice_px = 16;
+      s.adaptive_tolerance = 0.1f;
+      RenderStats stats;
+      const Image adaptive = render_block(camera, whole, octree, all, s, &stats);
+      int shown = 0, lost = 0;
+      for (std::size_t i = 0; i < full.pixels().size(); ++i) {
+        if (full.pixels()[i].a > 0.0f) {
+          ++shown;
+          if (!(adaptive.pixels()[i].a > 0.0f)) ++lost;
+        }
+      }
+      EXPECT_EQ(lost, 0) << view.name << (mode == RenderMode::Iso ? " iso" : " dvr");
+      if (view.name == "default") {
+        EXPECT_GT(shown, 20);  // the scene does show the features
+        EXPECT_LT(stats.rays_cast, stats.pixels / 2);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace deltacast
