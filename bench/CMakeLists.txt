@@ -1,6 +1,7 @@
-# Google Benchmark micro-benchmarks
-
-# Not a micro-benchmark: peak memory of per-block reads of a large volume file (run by hand).
-add_executable(volume_read_memory volume_read_memory.cpp)
-target_link_libraries(volume_read_memory PRIVATE deltacast::volume ZLIB::ZLIB)
-deltacast_target_defaults(volume_read_memory)
+# Google Benchmark micro-benchmarks of the hot loops, and the render speed table
+# (render_bench --table, driven by scripts/bench_render.sh).
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE deltacast::render deltacast::volume benchmark::benchmark)
+# The caster's internal sampler and block caster are benchmarked directly.
+target_include_directories(render_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/render)
+deltacast_target_defaults(render_bench)

@@ -1,0 +1,276 @@
+// Micro-benchmarks of the renderer's hot loops (Google Benchmark), and with --table a table of
+// frame times for the built-in Gaussian field at several sizes, both modes, each acceleration off
+// and on, 1 and 2 threads.
+//
+//   render_bench [benchmark flags]                          the micro-benchmarks
+//   render_bench --table [--sizes 64,128,192,256] [--frames N] [--image PX] [--threads 1,2]
+//
+// Frame time is the wall time of render_block for the whole volume as one block (one rank),
+// with the octree built beforehand (its build time is printed once per size): the best of N
+// frames, and their mean. Samples per second counts samples taken (volume reads of owned
+// positions) per second of that best frame.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "block_caster.h"
+#include "deltacast/gaussian_field.h"
+#include "deltacast/image.h"
+#include "deltacast/min_max_octree.h"
+#include "deltacast/ray_caster.h"
+
+namespace deltacast {
+namespace {
+
+struct Scene {
+  GridInfo grid;
+  Box3i all;
+  VoxelBlock voxels;
+  MinMaxOctree octree;
+  double octree_build_ms = 0.0;
+};
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+const Scene& scene(int n) {
+  static std::map<int, std::unique_ptr<Scene>> cache;  // benchmark fixtures only
+  auto& slot = cache[n];
+  if (!slot) {
+    slot = std::make_unique<Scene>();
+    slot->grid = unit_cube_grid({n, n, n});
+    slot->all = {glm::ivec3(0), slot->grid.dims};
+    slot->voxels = VoxelBlock(slot->grid, slot->all,
+                              sample_field(default_gaussian_field(), slot->grid, slot->all));
+    const auto start = std::chrono::steady_clock::now();
+    slot->octree = MinMaxOctree(slot->voxels);
+    slot->octree_build_ms = ms_since(start);
+  }
+  return *slot;
+}
+
+// The app's default view: look at the centre from 1.02 bounding-sphere radii / sin(fovy/2).
+CameraSpec default_view(const GridInfo& grid, int px) {
+  const Box3f box = grid.world_box();
+  CameraSpec c;
+  c.look_at = 0.5f * (box.lo + box.hi);
+  const float radius = 0.5f * glm::length(box.hi - box.lo);
+  c.fovy_deg = 30.0f;
+  c.eye = c.look_at + 1.02f * radius / std::sin(0.5f * glm::radians(c.fovy_deg)) *
+                          glm::normalize(glm::vec3(0.55f, 0.45f, 1.0f));
+  c.width_px = px;
+  c.height_px = px;
+  return c;
+}
+
+// --- micro-benchmarks ---------------------------------------------------------------------
+
+std::vector<glm::vec3> random_positions(const GridInfo& grid, std::size_t count) {
+  std::mt19937 rng(1);
+  std::vector<glm::vec3> u(count);
+  for (glm::vec3& p : u) {
+    for (int a = 0; a < 3; ++a) {
+      p[a] = std::uniform_real_distribution<float>(0.0f, static_cast<float>(grid.dims[a] - 1))(rng);
+    }
+  }
+  return u;
+}
+
+void BM_SampleVoxelBlock(benchmark::State& state) {
+  const Scene& s = scene(static_cast<int>(state.range(0)));
+  const std::vector<glm::vec3> u = random_positions(s.grid, 4096);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(s.voxels.sample_index(u[i++ & 4095]));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_SampleVoxelBlock)->Arg(128);
+
+void BM_SampleCellSampler(benchmark::State& state) {
+  const Scene& s = scene(static_cast<int>(state.range(0)));
+  const detail::CellSampler sampler(s.voxels);
+  const std::vector<glm::vec3> u = random_positions(s.grid, 4096);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sampler.sample(u[i++ & 4095]));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_SampleCellSampler)->Arg(128);
+
+// One ray through the centre of the default view, whole volume as one block.
+void BM_OneRay(benchmark::State& state) {
+  const Scene& s = scene(static_cast<int>(state.range(0)));
+  RenderSettings settings;
+  settings.mode = state.range(1) ? RenderMode::Dvr : RenderMode::Iso;
+  settings.octree = state.range(2) != 0;
+  settings.art_threshold = 1.0f;  // go all the way through
+  const Camera camera(default_view(s.grid, 256));
+  const detail::BlockCaster caster(s.voxels, &s.octree, s.all, settings);
+  const Ray ray = camera.ray(128, 128);
+  RenderStats stats;
+  for (auto _ : state) benchmark::DoNotOptimize(caster.cast(ray, stats));
+  state.counters["samples/ray"] =
+      static_cast<double>(stats.samples) / static_cast<double>(state.iterations());
+  state.counters["samples/s"] =
+      benchmark::Counter(static_cast<double>(stats.samples), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_OneRay)->ArgsProduct({{192}, {0, 1}, {0, 1}})->ArgNames({"n", "dvr", "octree"});
+
+// One block's whole local image (one rank, the whole volume), default view, 256^2.
+void BM_Block(benchmark::State& state) {
+  const Scene& s = scene(static_cast<int>(state.range(0)));
+  RenderSettings settings;
+  settings.mode = state.range(1) ? RenderMode::Dvr : RenderMode::Iso;
+  settings.octree = state.range(2) != 0;
+  const Camera camera(default_view(s.grid, 256));
+  RenderStats stats;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(render_block(camera, s.voxels, s.octree, s.all, settings, &stats));
+  }
+  state.counters["samples/s"] =
+      benchmark::Counter(static_cast<double>(stats.samples), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Block)
+    ->ArgsProduct({{128, 192}, {0, 1}, {0, 1}})
+    ->ArgNames({"n", "dvr", "octree"})
+    ->Unit(benchmark::kMillisecond);
+
+// Compositing: one 256^2 fragment over another with over().
+void BM_Over(benchmark::State& state) {
+  const int px = static_cast<int>(state.range(0));
+  Image front(Rect{0, 0, px, px}), back(Rect{0, 0, px, px});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (std::size_t i = 0; i < front.pixels().size(); ++i) {
+    const float a = unit(rng), b = unit(rng);
+    front.pixels()[i] = {0.5f * a, 0.2f * a, 0.1f * a, a};
+    back.pixels()[i] = {0.3f * b, 0.6f * b, 0.2f * b, b};
+  }
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < back.pixels().size(); ++i) {
+      back.pixels()[i] = over(front.pixels()[i], back.pixels()[i]);
+    }
+    benchmark::DoNotOptimize(back.pixels().data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * px * px);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * px * px * 2 *
+                          static_cast<std::int64_t>(sizeof(Rgba)));
+}
+BENCHMARK(BM_Over)->Arg(256);
+
+// --- the table ----------------------------------------------------------------------------
+
+struct Accel {
+  const char* name;
+  bool octree, art, adaptive;
+};
+
+std::vector<int> parse_list(const std::string& s) {
+  std::vector<int> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(std::stoi(item));
+  return out;
+}
+
+int run_table(int argc, char** argv) {
+  std::vector<int> sizes{64, 128, 192, 256}, thread_counts{1, 2};
+  int frames = 5, px = 256;
+  float step = 0.5f;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (a == "--sizes" && has_value) {
+      sizes = parse_list(argv[++i]);
+    } else if (a == "--threads" && has_value) {
+      thread_counts = parse_list(argv[++i]);
+    } else if (a == "--frames" && has_value) {
+      frames = std::max(1, std::stoi(argv[++i]));
+    } else if (a == "--image" && has_value) {
+      px = std::stoi(argv[++i]);
+    } else if (a == "--step" && has_value) {
+      step = std::stof(argv[++i]);
+    } else {
+      std::fprintf(stderr,
+                   "render_bench --table: unknown or incomplete option '%s'; accepted: --sizes "
+                   "A,B,.. --threads A,B,.. --frames N --image PX --step VOXELS\n",
+                   a.c_str());
+      return 2;
+    }
+  }
+  const Accel accels[] = {{"none", false, false, false},
+                          {"art", false, true, false},
+                          {"octree", true, false, false},
+                          {"octree+art", true, true, false},
+                          {"oct+art+adaptive", true, true, true}};
+  std::printf(
+      "# default view, perspective fovy 30, %dx%d, step %.2f voxel; best and mean of %d frames\n",
+      px, px, static_cast<double>(step), frames);
+  std::printf("%5s %4s %-17s %3s %9s %9s %12s %10s %9s %8s\n", "size", "mode", "accel", "thr",
+              "best_ms", "mean_ms", "samples", "Msamp/s", "ns/samp", "rays%");
+  for (int n : sizes) {
+    const Scene& s = scene(n);
+    std::printf("# %d^3: octree built in %.1f ms (%d levels)\n", n, s.octree_build_ms,
+                s.octree.levels());
+    const Camera camera(default_view(s.grid, px));
+    for (RenderMode mode : {RenderMode::Iso, RenderMode::Dvr}) {
+      for (const Accel& acc : accels) {
+        for (int threads : thread_counts) {
+          RenderSettings settings;
+          settings.mode = mode;
+          settings.step_vox = step;
+          settings.octree = acc.octree;
+          settings.art_threshold = acc.art ? 0.98f : 1.0f;
+          settings.adaptive = acc.adaptive;
+          settings.threads = threads;
+          double best = 1e300, total = 0.0;
+          RenderStats stats;
+          for (int f = 0; f < frames; ++f) {
+            stats = {};
+            const auto start = std::chrono::steady_clock::now();
+            const Image image = render_block(camera, s.voxels, s.octree, s.all, settings, &stats);
+            const double ms = ms_since(start);
+            benchmark::DoNotOptimize(image.pixels().data());
+            best = std::min(best, ms);
+            total += ms;
+          }
+          const double samples = static_cast<double>(stats.samples);
+          std::printf("%5d %4s %-17s %3d %9.2f %9.2f %12.0f %10.1f %9.2f %8.1f\n", n,
+                      mode == RenderMode::Iso ? "iso" : "dvr", acc.name, threads, best,
+                      total / frames, samples, samples / (best * 1e3),
+                      best * 1e6 * threads / std::max(samples, 1.0),
+                      100.0 * static_cast<double>(stats.rays_cast) /
+                          static_cast<double>(std::max<std::uint64_t>(stats.pixels, 1)));
+          std::fflush(stdout);
+        }
+      }
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace deltacast
+
+int main(int argc, char** argv) {
+  if (argc > 1 && std::strcmp(argv[1], "--table") == 0) return deltacast::run_table(argc, argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
