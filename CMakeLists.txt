@@ -36,6 +36,7 @@ add_subdirectory(src/render)
 add_subdirectory(src/composite)
 add_subdirectory(src/mesh_map)
 add_subdirectory(src/app)
+add_subdirectory(src/sim)
 
 if(DELTACAST_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
