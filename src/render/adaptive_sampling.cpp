@@ -118,10 +118,23 @@ class SquareSampler {
         values_(static_cast<std::size_t>((s + 1) * (s + 1))),
         cast_(values_.size()) {}
 
-  void run(int x0, int y0, const Rgba corners[4], Image& image, RenderStats& stats) {
+  // `after_left`: the square just processed by this sampler is the left neighbour, whose right
+  // edge is this square's left edge. Its cast values are carried over, which saves casts but
+  // changes no pixel: a value is the same whichever square casts it.
+  void run(int x0, int y0, bool after_left, const Rgba corners[4], Image& image,
+           RenderStats& stats) {
     x0_ = x0;
     y0_ = y0;
-    std::fill(cast_.begin(), cast_.end(), 0);
+    for (int y = 0; y <= s_; ++y) {
+      const std::size_t left = slot({0, y}), right = slot({s_, y});
+      if (after_left) {
+        values_[left] = values_[right];
+        cast_[left] = cast_[right];
+      } else {
+        cast_[left] = 0;
+      }
+      for (int x = 1; x <= s_; ++x) cast_[left + static_cast<std::size_t>(x)] = 0;
+    }
     const glm::ivec2 p00(0, 0), p10(s_, 0), p01(0, s_), p11(s_, s_);
     put(p00, corners[0]);
     put(p10, corners[1]);
@@ -275,7 +288,7 @@ void cast_adaptive(const Camera& camera, const BlockCaster& caster, const Render
         for (int i = 0; i < nx; ++i) {
           const Rgba corners[4] = {point(i, j), point(i + 1, j), point(i, j + 1),
                                    point(i + 1, j + 1)};
-          sampler.run((sx0 + i) * s, (sy0 + j) * s, corners, image, st);
+          sampler.run((sx0 + i) * s, (sy0 + j) * s, i > 0, corners, image, st);
         }
       },
       stats);
