@@ -1,10 +1,14 @@
 // deltacast: every MPI rank is one node of a virtual Touchstone-Delta-style multicomputer.
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <span>
+#include <string>
+#include <vector>
 
 #include "deltacast/check.h"
 #include "deltacast/frame_loop.h"
@@ -14,6 +18,32 @@
 
 namespace {
 
+// The folders that preparing `path` will create: a run that fails its checks takes them away again,
+// so that it leaves nothing behind.
+void add_missing_folders(const std::string& path, std::vector<std::filesystem::path>* missing) {
+  std::error_code ec;
+  for (auto dir = std::filesystem::path(path).parent_path();
+       !dir.empty() && !std::filesystem::exists(dir, ec); dir = dir.parent_path()) {
+    missing->push_back(dir);
+  }
+}
+
+// std::cerr is unbuffered, so `<<` pieces are separate writes that mpirun may interleave with other
+// ranks' output or tag one by one; the line goes out in one write.
+void print_error(const std::string& message) {
+  const std::string line = "deltacast: error: " + message + "\n";
+  std::cerr.write(line.data(), static_cast<std::streamsize>(line.size()));
+  std::cerr.flush();
+}
+
+void remove_created_folders(std::vector<std::filesystem::path> folders) {
+  // Deepest first; remove() leaves a folder that is not empty.
+  std::sort(folders.begin(), folders.end(),
+            [](const auto& a, const auto& b) { return a.native().size() > b.native().size(); });
+  std::error_code ec;
+  for (const auto& dir : folders) std::filesystem::remove(dir, ec);
+}
+
 // Checks every rank can make before any work: the options, the decomposition, the output paths.
 // Returns the parsed options, or an exit code when the run should end here.
 int prepare(deltacast::Communicator& comm, int argc, char** argv, deltacast::Options* options) {
@@ -21,6 +51,7 @@ int prepare(deltacast::Communicator& comm, int argc, char** argv, deltacast::Opt
   bool ok = true;
   bool exit_now = false;
   std::string message;
+  std::vector<std::filesystem::path> created;
   try {
     ParseResult parsed = parse_options(argc, argv);
     exit_now = parsed.exit_now;
@@ -29,13 +60,17 @@ int prepare(deltacast::Communicator& comm, int argc, char** argv, deltacast::Opt
     if (!exit_now) {
       validate_for_ranks(*options, comm.size());
       if (comm.rank() == kRoot) {
+        const auto prepare_path = [&](const std::string& path, const char* option) {
+          add_missing_folders(path, &created);
+          prepare_output_path(path, option);
+        };
         if (!options->no_output && !options->redistribution_only) {
-          prepare_output_path(frame_path(options->output, 0, options->frames), "--output");
+          prepare_path(frame_path(options->output, 0, options->frames), "--output");
           if (!options->png.empty()) {
-            prepare_output_path(frame_path(options->png, 0, options->frames), "--png");
+            prepare_path(frame_path(options->png, 0, options->frames), "--png");
           }
         }
-        if (!options->report_path.empty()) prepare_output_path(options->report_path, "--report");
+        if (!options->report_path.empty()) prepare_path(options->report_path, "--report");
       }
     }
   } catch (const UserError& e) {
@@ -47,8 +82,9 @@ int prepare(deltacast::Communicator& comm, int argc, char** argv, deltacast::Opt
   std::byte root_ok{static_cast<unsigned char>(ok ? 1 : 0)};
   comm.broadcast(std::span<std::byte>(&root_ok, 1), kRoot);
   if (!comm.all_agree(ok)) {
+    remove_created_folders(std::move(created));
     if (!ok && (comm.rank() == kRoot || root_ok == std::byte{1})) {
-      std::cerr << "deltacast: error: " << message << "\n";
+      print_error(message);
     }
     return 2;
   }
@@ -74,7 +110,7 @@ int main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     // A failure on one rank mid-frame: the others may be waiting in a collective, so end the job.
-    std::cerr << "deltacast: error: " << e.what() << "\n";
+    print_error(e.what());
     MPI_Abort(MPI_COMM_WORLD, 3);
   }
   MPI_Finalize();

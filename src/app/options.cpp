@@ -7,7 +7,10 @@
 #include <sstream>
 
 #include "deltacast/block_decomposition.h"
+#include "deltacast/camera.h"
 #include "deltacast/check.h"
+#include "deltacast/frame_loop.h"
+#include "deltacast/gaussian_field.h"
 #include "deltacast/volume_spec.h"
 
 namespace deltacast {
@@ -101,6 +104,25 @@ std::string str(float v) {
   return s.str();
 }
 
+std::string str(const glm::vec3& v) {
+  std::ostringstream s;
+  s << v.x << "," << v.y << "," << v.z;
+  return s.str();
+}
+
+// Runs a parser from another library whose UserError may not name the option the user typed, and
+// makes its message start with that option.
+template <class F>
+auto naming_option(const std::string& option, F&& parse) {
+  try {
+    return parse();
+  } catch (const UserError& e) {
+    const std::string what = e.what();
+    if (what.rfind(option, 0) == 0) throw;
+    throw UserError(option + ": " + what);
+  }
+}
+
 }  // namespace
 
 ParseResult parse_options(int argc, const char* const* argv) {
@@ -112,7 +134,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
   app.get_formatter()->column_width(34);
 
   std::string eye, look_at, up = "0,1,0", blocks, image = "256x256", mode = "iso";
-  std::string assign = "random", exchange = "alltoallv", topology = "mesh", exr_type = "half";
+  std::string assign = "random", exchange = "p2p", topology = "mesh", exr_type = "half";
   std::string surface_colour = "0.95,0.80,0.55";
   float ortho = 0.0f;
   bool version = false;
@@ -270,7 +292,9 @@ ParseResult parse_options(int argc, const char* const* argv) {
   }
   require(o.render.iso.shininess >= 1.0f && o.render.iso.shininess <= 10000.0f, "--shininess",
           str(o.render.iso.shininess), "give an exponent in [1, 10000]");
-  if (!o.tf_path.empty()) o.render.tf = load_transfer_function(o.tf_path);
+  if (!o.tf_path.empty()) {
+    o.render.tf = naming_option("--tf", [&] { return load_transfer_function(o.tf_path); });
+  }
   if (app.count("--opacity-unit") > 0) {
     require(o.render.opacity_unit > 0.0f && std::isfinite(o.render.opacity_unit), "--opacity-unit",
             str(o.render.opacity_unit), "give a positive world distance");
@@ -289,8 +313,8 @@ ParseResult parse_options(int argc, const char* const* argv) {
           "give a region side of at least 1 pixel");
   require(o.region_px <= std::max(o.camera.width_px, o.camera.height_px), "--region",
           std::to_string(o.region_px), "a region may not be larger than the image (" + image + ")");
-  o.assignment = parse_assignment(assign);
-  o.exchange = parse_exchange_method(exchange);
+  o.assignment = naming_option("--assign", [&] { return parse_assignment(assign); });
+  o.exchange = naming_option("--exchange", [&] { return parse_exchange_method(exchange); });
   o.topology = parse_topology(topology);
   require(o.machine.link_bytes_per_s > 0.0 && std::isfinite(o.machine.link_bytes_per_s),
           "--link-mbps", std::to_string(o.machine.link_bytes_per_s / 1e6),
@@ -299,6 +323,21 @@ ParseResult parse_options(int argc, const char* const* argv) {
           std::to_string(o.machine.hop_latency_s * 1e6), "give a latency >= 0");
   require(o.machine.message_overhead_s >= 0.0, "--message-overhead-us",
           std::to_string(o.machine.message_overhead_s * 1e6), "give an overhead >= 0");
+
+  // The camera and the sources file are checked here, on every rank alike, so that no rank meets
+  // them first in the middle of a frame, where it could only abort the job.
+  {
+    const CameraSpec camera = resolve_camera(o, unit_cube_grid(o.dims));
+    try {
+      (void)Camera(camera);
+    } catch (const UserError& e) {
+      throw UserError(std::string(e.what()) + " (eye " + str(camera.eye) + ", look-at " +
+                      str(camera.look_at) + ", up " + str(camera.up) + ")");
+    }
+  }
+  if (!o.sources_path.empty()) {
+    (void)naming_option("--sources", [&] { return load_gaussian_sources(o.sources_path); });
+  }
 
   o.network_time = parse_choice<NetworkTime>(network_time, "--network-time",
                                              {{"auto", NetworkTime::Auto},
@@ -310,6 +349,14 @@ ParseResult parse_options(int argc, const char* const* argv) {
     throw UserError("--output is empty: give an EXR file name, or --no-output");
   }
   if (!o.no_output) (void)frame_path(o.output, 0, o.frames);  // checks the pattern
+  if (!o.png.empty()) {
+    try {
+      (void)frame_path(o.png, 0, o.frames);
+    } catch (const UserError&) {
+      throw UserError("--png " + o.png +
+                      " has a bad frame pattern: use one %d or %04d for the frame number");
+    }
+  }
   if (!o.report_path.empty()) {
     const auto ends_with = [&](const std::string& s) {
       return o.report_path.size() >= s.size() &&
@@ -347,7 +394,20 @@ void validate_for_ranks(const Options& o, int ranks) {
       << ": run at most one rank per voxel";
     throw UserError(s.str());
   }
-  (void)make_block_grid(o.dims, o.blocks.value_or(near_cubic_factorization(ranks)));
+  if (o.blocks) {
+    (void)make_block_grid(o.dims, *o.blocks);
+  } else {
+    const glm::ivec3 b = near_cubic_factorization(ranks);
+    try {
+      (void)make_block_grid(o.dims, b);
+    } catch (const UserError&) {
+      std::ostringstream s;
+      s << ranks << " ranks split --volume " << o.volume << " into " << b.x << "," << b.y << ","
+        << b.z << " blocks, more than its voxels along an axis: give --blocks with at most "
+        << o.dims.x << "," << o.dims.y << "," << o.dims.z << " blocks along x,y,z";
+      throw UserError(s.str());
+    }
+  }
   (void)parse_mesh_shape(o.mesh_text, ranks, o.topology);
 }
 

@@ -1,0 +1,509 @@
+// parse_options, validate_for_ranks and frame_path: where each value lands, and that every bad
+// value is refused with one line naming the option and the value.
+#include "deltacast/options.h"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include "deltacast/check.h"
+
+namespace deltacast {
+namespace {
+
+namespace fs = std::filesystem;
+
+ParseResult parse(const std::vector<std::string>& args) {
+  std::vector<const char*> argv{"deltacast"};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  return parse_options(static_cast<int>(argv.size()), argv.data());
+}
+
+Options parse_ok(const std::vector<std::string>& args) {
+  return parse(args).options;
+}
+
+// The UserError message of parsing `args`; a failure when it parses or throws anything else.
+std::string error_of(const std::vector<std::string>& args) {
+  try {
+    (void)parse(args);
+  } catch (const UserError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not a UserError: " << e.what();
+    return {};
+  }
+  std::string joined;
+  for (const std::string& a : args) joined += " " + a;
+  ADD_FAILURE() << "accepted:" << joined;
+  return {};
+}
+
+std::string validate_error(const std::vector<std::string>& args, int ranks) {
+  const Options o = parse_ok(args);
+  try {
+    validate_for_ranks(o, ranks);
+  } catch (const UserError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "validate_for_ranks accepted " << ranks << " ranks";
+  return {};
+}
+
+void expect_mentions(const std::string& message, std::initializer_list<std::string> parts) {
+  EXPECT_EQ(message.find('\n'), std::string::npos) << "more than one line: " << message;
+  for (const std::string& p : parts) {
+    EXPECT_NE(message.find(p), std::string::npos) << "'" << p << "' missing from: " << message;
+  }
+}
+
+// A scratch folder removed at the end of the test.
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() /
+            ("deltacast_options_test." + std::to_string(::getpid()) + "." +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  std::string write(const std::string& name, const std::string& text) const {
+    const fs::path p = path_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+TEST(ParseOptions, Defaults) {
+  const ParseResult r = parse({});
+  EXPECT_FALSE(r.exit_now);
+  const Options& o = r.options;
+  EXPECT_EQ(o.volume, "gaussian:128");
+  EXPECT_EQ(o.dims, glm::ivec3(128));
+  EXPECT_TRUE(o.sources_path.empty());
+  EXPECT_FALSE(o.blocks.has_value());
+  EXPECT_EQ(o.camera.width_px, 256);
+  EXPECT_EQ(o.camera.height_px, 256);
+  EXPECT_FALSE(o.eye_given);
+  EXPECT_FALSE(o.look_at_given);
+  EXPECT_EQ(o.camera.up, glm::vec3(0, 1, 0));
+  EXPECT_FALSE(o.camera.orthographic);
+  EXPECT_FLOAT_EQ(o.camera.fovy_deg, 30.0f);
+  EXPECT_EQ(o.frames, 1);
+  EXPECT_EQ(o.orbit_deg, 0.0f);
+  EXPECT_EQ(o.render.mode, RenderMode::Iso);
+  EXPECT_FLOAT_EQ(o.render.art_threshold, 0.98f);
+  EXPECT_FLOAT_EQ(o.render.step_vox, 0.5f);
+  EXPECT_EQ(o.region_px, 16);
+  EXPECT_EQ(o.assignment, Assignment::Random);
+  EXPECT_EQ(o.seed, 1u);
+  // The default transport is a tuning choice; the parsed default must match the struct's.
+  const Options struct_defaults;
+  EXPECT_EQ(o.exchange, struct_defaults.exchange);
+  EXPECT_FALSE(o.redistribution_only);
+  EXPECT_EQ(o.mesh_text, "auto");
+  EXPECT_EQ(o.topology, Topology::Mesh);
+  EXPECT_DOUBLE_EQ(o.machine.link_bytes_per_s, MachineParams{}.link_bytes_per_s);
+  EXPECT_DOUBLE_EQ(o.machine.hop_latency_s, MachineParams{}.hop_latency_s);
+  EXPECT_DOUBLE_EQ(o.machine.message_overhead_s, MachineParams{}.message_overhead_s);
+  EXPECT_EQ(o.network_time, NetworkTime::Auto);
+  EXPECT_EQ(o.output, "out/frame.exr");
+  EXPECT_FALSE(o.no_output);
+  EXPECT_TRUE(o.png.empty());
+  EXPECT_EQ(o.exr_type, ExrPixelType::Half);
+  EXPECT_TRUE(o.report_path.empty());
+  EXPECT_FALSE(o.quiet);
+}
+
+TEST(ParseOptions, VolumeAndDecomposition) {
+  const Options o = parse_ok({"--volume", "gaussian:32x16x8", "--blocks", "2,2,2"});
+  EXPECT_EQ(o.dims, glm::ivec3(32, 16, 8));
+  ASSERT_TRUE(o.blocks.has_value());
+  EXPECT_EQ(*o.blocks, glm::ivec3(2, 2, 2));
+  EXPECT_EQ(parse_ok({"--volume", "gaussian:40"}).dims, glm::ivec3(40));
+  EXPECT_EQ(parse_ok({"--volume", "gaussian"}).dims, glm::ivec3(128));
+  EXPECT_EQ(*parse_ok({"--blocks", "1,3,5"}).blocks, glm::ivec3(1, 3, 5));
+}
+
+TEST(ParseOptions, Camera) {
+  const Options o = parse_ok({"--image", "320x200", "--eye", "1,2,3", "--look-at", "0.25,0.5,0.75",
+                              "--up", "0,0,1", "--fovy", "45"});
+  EXPECT_EQ(o.camera.width_px, 320);
+  EXPECT_EQ(o.camera.height_px, 200);
+  EXPECT_TRUE(o.eye_given);
+  EXPECT_TRUE(o.look_at_given);
+  EXPECT_EQ(o.camera.eye, glm::vec3(1, 2, 3));
+  EXPECT_EQ(o.camera.look_at, glm::vec3(0.25f, 0.5f, 0.75f));
+  EXPECT_EQ(o.camera.up, glm::vec3(0, 0, 1));
+  EXPECT_FLOAT_EQ(o.camera.fovy_deg, 45.0f);
+  EXPECT_FALSE(o.camera.orthographic);
+
+  const Options ortho = parse_ok({"--ortho", "2.5"});
+  EXPECT_TRUE(ortho.camera.orthographic);
+  EXPECT_FLOAT_EQ(ortho.camera.ortho_height, 2.5f);
+
+  const Options animated = parse_ok({"--frames", "5", "--orbit", "10"});
+  EXPECT_EQ(animated.frames, 5);
+  EXPECT_FLOAT_EQ(animated.orbit_deg, 10.0f);
+  EXPECT_FLOAT_EQ(parse_ok({"--orbit", "-7.5"}).orbit_deg, -7.5f);
+}
+
+TEST(ParseOptions, Rendering) {
+  const Options dvr = parse_ok({"--mode", "dvr", "--art", "1", "--step", "1.25"});
+  EXPECT_EQ(dvr.render.mode, RenderMode::Dvr);
+  EXPECT_FLOAT_EQ(dvr.render.art_threshold, 1.0f);
+  EXPECT_FLOAT_EQ(dvr.render.step_vox, 1.25f);
+
+  const Options iso = parse_ok({"--iso", "0.3", "--surface-colour", "0.1,0.2,0.3",
+                                "--surface-opacity", "0.5", "--ambient", "0.2", "--diffuse", "0.6",
+                                "--specular", "0.1", "--shininess", "64", "--art", "0.5"});
+  EXPECT_FLOAT_EQ(iso.render.iso.value, 0.3f);
+  EXPECT_EQ(iso.render.iso.colour, glm::vec3(0.1f, 0.2f, 0.3f));
+  EXPECT_FLOAT_EQ(iso.render.iso.opacity, 0.5f);
+  EXPECT_FLOAT_EQ(iso.render.iso.ambient, 0.2f);
+  EXPECT_FLOAT_EQ(iso.render.iso.diffuse, 0.6f);
+  EXPECT_FLOAT_EQ(iso.render.iso.specular, 0.1f);
+  EXPECT_FLOAT_EQ(iso.render.iso.shininess, 64.0f);
+  EXPECT_FLOAT_EQ(iso.render.art_threshold, 0.5f);
+  EXPECT_FLOAT_EQ(parse_ok({"--opacity-unit", "0.02"}).render.opacity_unit, 0.02f);
+}
+
+TEST(ParseOptions, TransferFunctionFile) {
+  const TempDir dir;
+  const std::string tf = dir.write("good.tf", "# comment\nunit 0.05\n0 0 0 0 0\n1 1 0.5 0 0.8\n");
+  const Options o = parse_ok({"--mode", "dvr", "--tf", tf});
+  EXPECT_EQ(o.tf_path, tf);
+  EXPECT_FLOAT_EQ(o.render.opacity_unit, 0.05f);  // the file's unit, none given on the line
+  EXPECT_FLOAT_EQ(o.render.tf.evaluate(1.0f).a, 0.8f);
+  // The option wins over the file.
+  EXPECT_FLOAT_EQ(parse_ok({"--tf", tf, "--opacity-unit", "0.1"}).render.opacity_unit, 0.1f);
+}
+
+TEST(ParseOptions, SourcesFile) {
+  const TempDir dir;
+  const std::string json = dir.write(
+      "sources.json", R"({"points": [{"centre": [0.5, 0.5, 0.5], "amplitude": 1, "sigma": 0.1}]})");
+  EXPECT_EQ(parse_ok({"--sources", json}).sources_path, json);
+}
+
+TEST(ParseOptions, Redistribution) {
+  const Options o = parse_ok({"--region", "32", "--assign", "interleaved", "--seed", "7",
+                              "--exchange", "p2p", "--redistribution-only"});
+  EXPECT_EQ(o.region_px, 32);
+  EXPECT_EQ(o.assignment, Assignment::Interleaved);
+  EXPECT_EQ(o.seed, 7u);
+  EXPECT_EQ(o.exchange, ExchangeMethod::PointToPoint);
+  EXPECT_TRUE(o.redistribution_only);
+  EXPECT_EQ(parse_ok({"--assign", "contiguous"}).assignment, Assignment::Contiguous);
+  EXPECT_EQ(parse_ok({"--assign", "random"}).assignment, Assignment::Random);
+  EXPECT_EQ(parse_ok({"--exchange", "alltoallv"}).exchange, ExchangeMethod::Alltoallv);
+  // A region as large as the image's longer side is still one region.
+  EXPECT_EQ(parse_ok({"--image", "100x256", "--region", "256"}).region_px, 256);
+}
+
+TEST(ParseOptions, VirtualDelta) {
+  const Options o =
+      parse_ok({"--mesh", "4x8", "--topology", "torus", "--link-mbps", "50", "--hop-latency-us",
+                "0.5", "--message-overhead-us", "10", "--network-time", "routed"});
+  EXPECT_EQ(o.mesh_text, "4x8");
+  EXPECT_EQ(o.topology, Topology::Torus);
+  EXPECT_DOUBLE_EQ(o.machine.link_bytes_per_s, 50e6);
+  EXPECT_DOUBLE_EQ(o.machine.hop_latency_s, 0.5e-6);
+  EXPECT_DOUBLE_EQ(o.machine.message_overhead_s, 10e-6);
+  EXPECT_EQ(o.network_time, NetworkTime::Routed);
+  EXPECT_EQ(parse_ok({"--topology", "mesh3d"}).topology, Topology::Mesh3d);
+  EXPECT_EQ(parse_ok({"--network-time", "measured"}).network_time, NetworkTime::Measured);
+}
+
+TEST(ParseOptions, Output) {
+  const Options o = parse_ok({"--output", "o/%04d.exr", "--frames", "3", "--png", "p/f.png",
+                              "--exr-type", "float", "--report", "x.csv", "--quiet"});
+  EXPECT_EQ(o.output, "o/%04d.exr");
+  EXPECT_EQ(o.png, "p/f.png");
+  EXPECT_EQ(o.exr_type, ExrPixelType::Float);
+  EXPECT_EQ(o.report_path, "x.csv");
+  EXPECT_EQ(o.report_format, ReportFormat::Csv);
+  EXPECT_TRUE(o.quiet);
+  EXPECT_EQ(parse_ok({"--report", "dir.v2/x.json"}).report_format, ReportFormat::Json);
+  EXPECT_EQ(parse_ok({"--exr-type", "half"}).exr_type, ExrPixelType::Half);
+  // --no-output makes an empty --output acceptable.
+  EXPECT_TRUE(parse_ok({"--no-output", "--output", ""}).no_output);
+}
+
+TEST(ParseOptions, HelpListsEveryOption) {
+  for (const char* flag : {"--help", "-h"}) {
+    const ParseResult r = parse({flag});
+    EXPECT_TRUE(r.exit_now);
+    for (const char* option : {"--volume",
+                               "--sources",
+                               "--blocks",
+                               "--image",
+                               "--eye",
+                               "--look-at",
+                               "--up",
+                               "--fovy",
+                               "--ortho",
+                               "--frames",
+                               "--orbit",
+                               "--mode",
+                               "--iso",
+                               "--surface-colour",
+                               "--surface-opacity",
+                               "--ambient",
+                               "--diffuse",
+                               "--specular",
+                               "--shininess",
+                               "--tf",
+                               "--opacity-unit",
+                               "--step",
+                               "--art",
+                               "--region",
+                               "--assign",
+                               "--seed",
+                               "--exchange",
+                               "--redistribution-only",
+                               "--mesh",
+                               "--topology",
+                               "--link-mbps",
+                               "--hop-latency-us",
+                               "--message-overhead-us",
+                               "--network-time",
+                               "--output",
+                               "--no-output",
+                               "--png",
+                               "--exr-type",
+                               "--report",
+                               "--quiet",
+                               "--version",
+                               "--help"}) {
+      EXPECT_NE(r.message.find(option), std::string::npos) << option << " missing from --help";
+    }
+  }
+  // --help wins even over a bad value elsewhere on the line.
+  EXPECT_TRUE(parse({"--help", "--region", "0"}).exit_now);
+}
+
+TEST(ParseOptions, Version) {
+  const ParseResult r = parse({"--version"});
+  EXPECT_TRUE(r.exit_now);
+  EXPECT_EQ(r.message.rfind("deltacast ", 0), 0u) << r.message;
+}
+
+TEST(ParseOptionsErrors, UnknownOptionsAndMissingValues) {
+  expect_mentions(error_of({"--bogus"}), {"--bogus"});
+  expect_mentions(error_of({"--region"}), {"--region"});
+  expect_mentions(error_of({"--region", "abc"}), {"--region", "abc"});
+  expect_mentions(error_of({"--frames", "2.5"}), {"--frames", "2.5"});
+  expect_mentions(error_of({"stray"}), {"stray"});
+}
+
+TEST(ParseOptionsErrors, Vectors) {
+  expect_mentions(error_of({"--eye", "1,2"}), {"--eye", "1,2"});
+  expect_mentions(error_of({"--eye", "1,2,x"}), {"--eye", "1,2,x"});
+  expect_mentions(error_of({"--eye", "1,2,3,4"}), {"--eye", "1,2,3,4"});
+  expect_mentions(error_of({"--look-at", "a,b,c"}), {"--look-at", "a,b,c"});
+  expect_mentions(error_of({"--up", "1,,2"}), {"--up", "1,,2"});
+  expect_mentions(error_of({"--up", "0,1,0,"}), {"--up", "0,1,0,"});
+  expect_mentions(error_of({"--blocks", "2,2"}), {"--blocks", "2,2"});
+  expect_mentions(error_of({"--blocks", "2.5,1,1"}), {"--blocks", "2.5,1,1"});
+  expect_mentions(error_of({"--blocks", "2;2;2"}), {"--blocks", "2;2;2"});
+  expect_mentions(error_of({"--surface-colour", "0,0"}), {"--surface-colour", "0,0"});
+}
+
+TEST(ParseOptionsErrors, Volume) {
+  expect_mentions(error_of({"--volume", "cube"}), {"--volume", "cube"});
+  expect_mentions(error_of({"--volume", "gaussian:0"}), {"--volume", "gaussian:0"});
+  expect_mentions(error_of({"--volume", "gaussian:4x4"}), {"--volume", "gaussian:4x4"});
+}
+
+TEST(ParseOptionsErrors, ImageAndRegion) {
+  expect_mentions(error_of({"--image", "0x10"}), {"--image", "0x10"});
+  expect_mentions(error_of({"--image", "0x0"}), {"--image", "0x0"});
+  expect_mentions(error_of({"--image", "10x-1"}), {"--image", "10x-1"});
+  expect_mentions(error_of({"--image", "40000x10"}), {"--image", "40000x10"});
+  expect_mentions(error_of({"--image", "256"}), {"--image", "256"});
+  expect_mentions(error_of({"--image", "256x256x3"}), {"--image", "256x256x3"});
+  expect_mentions(error_of({"--region", "0"}), {"--region", "0"});
+  expect_mentions(error_of({"--region", "-4"}), {"--region", "-4"});
+  expect_mentions(error_of({"--region", "1000"}), {"--region", "1000", "256x256"});
+  expect_mentions(error_of({"--image", "64x32", "--region", "65"}), {"--region", "65", "64x32"});
+}
+
+TEST(ParseOptionsErrors, Camera) {
+  expect_mentions(error_of({"--fovy", "0"}), {"--fovy", "0"});
+  expect_mentions(error_of({"--fovy", "180"}), {"--fovy", "180"});
+  expect_mentions(error_of({"--fovy", "-10"}), {"--fovy", "-10"});
+  expect_mentions(error_of({"--ortho", "0"}), {"--ortho", "0"});
+  expect_mentions(error_of({"--ortho", "-1"}), {"--ortho", "-1"});
+  expect_mentions(error_of({"--frames", "0"}), {"--frames", "0"});
+  expect_mentions(error_of({"--eye", "0.5,0.5,0.5", "--look-at", "0.5,0.5,0.5"}),
+                  {"--eye", "--look-at", "0.5,0.5,0.5"});
+  // The default look-at is the volume's centre, here (0.5, 0.5, 0.5).
+  expect_mentions(error_of({"--eye", "0.5,0.5,0.5"}), {"--eye", "0.5,0.5,0.5"});
+  expect_mentions(error_of({"--eye", "0.5,0.5,3", "--up", "0,0,1"}), {"--up", "0,0,1"});
+  expect_mentions(error_of({"--eye", "0.5,0.5,3", "--up", "0,0,-2"}), {"--up", "0,0,-2"});
+  expect_mentions(error_of({"--up", "0,0,0"}), {"--up", "0,0,0"});
+}
+
+TEST(ParseOptionsErrors, Rendering) {
+  expect_mentions(error_of({"--mode", "foo"}), {"--mode", "foo", "iso", "dvr"});
+  expect_mentions(error_of({"--step", "0"}), {"--step", "0"});
+  expect_mentions(error_of({"--step", "0.001"}), {"--step", "0.001"});
+  expect_mentions(error_of({"--step", "9"}), {"--step", "9"});
+  expect_mentions(error_of({"--art", "0"}), {"--art", "0"});
+  expect_mentions(error_of({"--art", "1.5"}), {"--art", "1.5"});
+  expect_mentions(error_of({"--art", "2"}), {"--art", "2"});
+  expect_mentions(error_of({"--art", "-0.5"}), {"--art", "-0.5"});
+  expect_mentions(error_of({"--art", "x"}), {"--art", "x"});
+  expect_mentions(error_of({"--iso", "nan"}), {"--iso", "nan"});
+  expect_mentions(error_of({"--surface-colour", "1.5,0,0"}), {"--surface-colour", "1.5,0,0"});
+  expect_mentions(error_of({"--surface-colour", "0,-0.1,0"}), {"--surface-colour", "0,-0.1,0"});
+  expect_mentions(error_of({"--surface-opacity", "0"}), {"--surface-opacity", "0"});
+  expect_mentions(error_of({"--surface-opacity", "1.5"}), {"--surface-opacity", "1.5"});
+  expect_mentions(error_of({"--ambient", "2"}), {"--ambient", "2"});
+  expect_mentions(error_of({"--diffuse", "-1"}), {"--diffuse", "-1"});
+  expect_mentions(error_of({"--specular", "1.1"}), {"--specular", "1.1"});
+  expect_mentions(error_of({"--shininess", "0.5"}), {"--shininess", "0.5"});
+  expect_mentions(error_of({"--opacity-unit", "0"}), {"--opacity-unit", "0"});
+}
+
+TEST(ParseOptionsErrors, Files) {
+  const TempDir dir;
+  const std::string missing_tf = dir.file("missing.tf");
+  expect_mentions(error_of({"--tf", missing_tf}), {"--tf", missing_tf});
+  const std::string short_line = dir.write("short.tf", "0 0 0 0 0\n1 1 1 1\n");
+  expect_mentions(error_of({"--tf", short_line}), {"--tf", short_line, ":2"});
+  const std::string decreasing = dir.write("decreasing.tf", "1 0 0 0 0\n0 1 1 1 1\n");
+  expect_mentions(error_of({"--tf", decreasing}), {"--tf", decreasing});
+  const std::string empty_tf = dir.write("empty.tf", "# nothing\n");
+  expect_mentions(error_of({"--tf", empty_tf}), {"--tf", empty_tf});
+
+  const std::string missing_json = dir.file("missing.json");
+  expect_mentions(error_of({"--sources", missing_json}), {"--sources", missing_json});
+  const std::string bad_json = dir.write("bad.json", "{\"points\": [");
+  expect_mentions(error_of({"--sources", bad_json}), {"--sources", bad_json, "JSON"});
+  const std::string no_sources = dir.write("none.json", "{\"points\": [], \"lines\": []}");
+  expect_mentions(error_of({"--sources", no_sources}), {"--sources", no_sources});
+}
+
+TEST(ParseOptionsErrors, Choices) {
+  expect_mentions(error_of({"--assign", "foo"}), {"--assign", "foo", "random"});
+  expect_mentions(error_of({"--exchange", "foo"}), {"--exchange", "foo", "p2p"});
+  expect_mentions(error_of({"--topology", "ring"}), {"--topology", "ring", "torus"});
+  expect_mentions(error_of({"--exr-type", "double"}), {"--exr-type", "double", "half"});
+  expect_mentions(error_of({"--network-time", "never"}), {"--network-time", "never", "routed"});
+}
+
+TEST(ParseOptionsErrors, Network) {
+  expect_mentions(error_of({"--link-mbps", "0"}), {"--link-mbps", "0"});
+  expect_mentions(error_of({"--link-mbps", "-5"}), {"--link-mbps", "-5"});
+  expect_mentions(error_of({"--hop-latency-us", "-1"}), {"--hop-latency-us", "-1"});
+  expect_mentions(error_of({"--message-overhead-us", "-1"}), {"--message-overhead-us", "-1"});
+}
+
+TEST(ParseOptionsErrors, Output) {
+  expect_mentions(error_of({"--output", "f%s.exr"}), {"--output", "f%s.exr", "%d"});
+  expect_mentions(error_of({"--output", "f%d%d.exr"}), {"--output", "f%d%d.exr"});
+  expect_mentions(error_of({"--output", "f%d_%04d.exr"}), {"--output", "f%d_%04d.exr"});
+  expect_mentions(error_of({"--output", "f%.exr"}), {"--output", "f%.exr"});
+  expect_mentions(error_of({"--output", "f%"}), {"--output", "f%"});
+  expect_mentions(error_of({"--output", "f%010d.exr"}), {"--output", "f%010d.exr"});
+  expect_mentions(error_of({"--output", ""}), {"--output", "--no-output"});
+  expect_mentions(error_of({"--png", "p%s.png"}), {"--png", "p%s.png"});
+  expect_mentions(error_of({"--report", "foo.txt"}), {"--report", "foo.txt", ".json", ".csv"});
+  expect_mentions(error_of({"--report", "report"}), {"--report", "report"});
+  expect_mentions(error_of({"--report", "x.json.bak"}), {"--report", "x.json.bak"});
+}
+
+TEST(ValidateForRanks, AcceptsWorkableRuns) {
+  for (int ranks : {1, 2, 3, 4, 7, 8, 16}) {
+    EXPECT_NO_THROW(validate_for_ranks(parse_ok({"--volume", "gaussian:32"}), ranks)) << ranks;
+  }
+  EXPECT_NO_THROW(validate_for_ranks(parse_ok({"--blocks", "2,2,2"}), 8));
+  EXPECT_NO_THROW(validate_for_ranks(parse_ok({"--blocks", "1,1,3"}), 3));
+  EXPECT_NO_THROW(validate_for_ranks(parse_ok({"--mesh", "2x3"}), 6));
+  EXPECT_NO_THROW(validate_for_ranks(parse_ok({"--mesh", "4x4"}), 6));  // spare nodes are fine
+  EXPECT_NO_THROW(validate_for_ranks(parse_ok({"--topology", "mesh3d", "--mesh", "2x2x2"}), 8));
+  // One rank per voxel is the limit, not past it.
+  EXPECT_NO_THROW(
+      validate_for_ranks(parse_ok({"--volume", "gaussian:1x1x2", "--blocks", "1,1,2"}), 2));
+}
+
+TEST(ValidateForRanks, RefusesImpossibleDecompositions) {
+  expect_mentions(validate_error({"--blocks", "3,1,1"}, 4), {"--blocks", "3,1,1", "4"});
+  expect_mentions(validate_error({"--blocks", "2,2,2"}, 4), {"--blocks", "2,2,2", "4"});
+  expect_mentions(validate_error({"--blocks", "0,1,4"}, 4), {"--blocks", "0,1,4"});
+  expect_mentions(validate_error({"--blocks", "-1,-1,4"}, 4), {"--blocks", "-1,-1,4"});
+  expect_mentions(validate_error({"--volume", "gaussian:1x1x2"}, 3),
+                  {"3 ranks", "2 voxels", "gaussian:1x1x2"});
+  expect_mentions(validate_error({"--volume", "gaussian:1x1x2"}, 4), {"4 ranks", "gaussian:1x1x2"});
+  // Enough voxels in all, but not along the axis the blocks cut.
+  expect_mentions(validate_error({"--volume", "gaussian:1x4x4", "--blocks", "2,1,1"}, 2),
+                  {"--blocks", "2,1,1", "x"});
+  // The same from the default decomposition, which the user did not write.
+  expect_mentions(validate_error({"--volume", "gaussian:1x1x4"}, 4),
+                  {"--volume", "gaussian:1x1x4", "--blocks", "4 ranks"});
+}
+
+TEST(ValidateForRanks, RefusesMeshesThatCannotHoldTheRanks) {
+  expect_mentions(validate_error({"--mesh", "1x2"}, 4), {"--mesh", "1x2", "4"});
+  expect_mentions(validate_error({"--mesh", "2x2"}, 5), {"--mesh", "2x2", "5"});
+  expect_mentions(validate_error({"--mesh", "4"}, 4), {"--mesh", "4"});
+  expect_mentions(validate_error({"--mesh", "2x0"}, 1), {"--mesh", "2x0"});
+  expect_mentions(validate_error({"--mesh", "axb"}, 1), {"--mesh", "axb"});
+  expect_mentions(validate_error({"--topology", "mesh3d", "--mesh", "2x2"}, 4),
+                  {"--mesh", "2x2", "mesh3d"});
+  expect_mentions(validate_error({"--topology", "mesh3d", "--mesh", "1x2x1"}, 4),
+                  {"--mesh", "1x2x1", "4"});
+}
+
+TEST(FramePath, PlainPaths) {
+  EXPECT_EQ(frame_path("out/frame.exr", 0, 1), "out/frame.exr");
+  EXPECT_EQ(frame_path("frame.exr", 0, 2), "frame.0000.exr");
+  EXPECT_EQ(frame_path("out/frame.exr", 3, 10), "out/frame.0003.exr");
+  EXPECT_EQ(frame_path("out/frame.exr", 12345, 20000), "out/frame.12345.exr");
+  EXPECT_EQ(frame_path("out/frame", 2, 3), "out/frame.0002");
+  EXPECT_EQ(frame_path("out.d/frame", 1, 2), "out.d/frame.0001");
+  EXPECT_EQ(frame_path("out.d/frame.exr", 1, 2), "out.d/frame.0001.exr");
+  EXPECT_EQ(frame_path("a.b/c.d/f.tar.exr", 4, 5), "a.b/c.d/f.tar.0004.exr");
+}
+
+TEST(FramePath, Patterns) {
+  EXPECT_EQ(frame_path("f%d.exr", 12, 20), "f12.exr");
+  EXPECT_EQ(frame_path("f%d.exr", 0, 1), "f0.exr");
+  EXPECT_EQ(frame_path("f%04d.exr", 7, 20), "f0007.exr");
+  EXPECT_EQ(frame_path("f%04d.exr", 12345, 20000), "f12345.exr");
+  EXPECT_EQ(frame_path("%02d/frame.exr", 3, 4), "03/frame.exr");
+  EXPECT_EQ(frame_path("out.d/%d", 9, 10), "out.d/9");
+}
+
+TEST(FramePath, BadPatterns) {
+  for (const char* bad : {"f%s.exr", "f%d%d.exr", "f%04d%d.exr", "f%.exr", "f%", "f%5d.exr",
+                          "f%010d.exr", "100%.exr", "f%d%%.exr"}) {
+    try {
+      (void)frame_path(bad, 0, 2);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const UserError& e) {
+      expect_mentions(e.what(), {bad});
+    }
+  }
+}
+
+}  // namespace
+}  // namespace deltacast
