@@ -6,7 +6,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-"$here/build"}
 shift || true
 
-packages=(cmake ninja-build g++ pkg-config
+packages=(cmake ninja-build g++ pkg-config python3
           libopenmpi-dev openmpi-bin
           libopenexr-dev libglm-dev libcli11-dev nlohmann-json3-dev
           libgtest-dev libbenchmark-dev libpng-dev zlib1g-dev)

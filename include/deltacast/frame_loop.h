@@ -13,8 +13,11 @@
 #include "deltacast/communicator.h"
 #include "deltacast/frame_stats.h"
 #include "deltacast/grid.h"
+#include "deltacast/mesh.h"
+#include "deltacast/min_max_octree.h"
 #include "deltacast/options.h"
 #include "deltacast/regions.h"
+#include "deltacast/volume_source.h"
 #include "deltacast/voxel_block.h"
 
 namespace deltacast {
@@ -34,11 +37,25 @@ struct RankScene {
   GridInfo grid;
   BlockGrid blocks;
   Box3i owned;
-  VoxelBlock voxels;  // owned plus ghosts; empty in redistribution-only runs
+  VoxelBlock voxels;    // owned plus ghosts; empty in redistribution-only runs
+  MinMaxOctree octree;  // of voxels, built once per run
+  ValueRange values;    // of the voxels this rank read
 };
 
-// Generates (analytic volumes) only this rank's block and its ghost voxels.
+// Generates (analytic volumes) or reads (files) only this rank's block and its ghost voxels.
+// Throws UserError for bad data (a NaN, a truncated stream), which only some ranks may meet.
 RankScene build_scene(const Options& options, int rank, int ranks);
+
+// A user error that every rank has agreed on (collectively), with the message to show: main()
+// prints it once, on rank 0, and every rank exits without aborting the job.
+class AgreedUserError : public UserError {
+ public:
+  using UserError::UserError;
+};
+
+// The render settings of a run once the data's value range (over all ranks) is known: a file
+// volume without --iso or --tf-range gets an isovalue and a transfer function fitted to it.
+RenderSettings fit_render_settings(const Options& options, const ValueRange& data_range);
 
 struct FrameResult {
   Image frame;  // the whole screen at the root, empty elsewhere (and in redistribution-only runs)
@@ -54,6 +71,9 @@ class FramePipeline {
   const RankScene& scene() const { return scene_; }
   const CameraSpec& start_camera() const { return start_; }
   const RegionGrid& regions() const { return regions_; }
+  const MeshShape& mesh() const { return mesh_; }
+  const RenderSettings& render_settings() const { return render_; }
+  const ValueRange& data_range() const { return data_range_; }
 
   // Collective: render, redistribute, composite and gather one frame.
   FrameResult render(const Camera& camera);
@@ -62,10 +82,17 @@ class FramePipeline {
   Communicator& comm_;
   const Options& options_;
   RankScene scene_;
+  ValueRange data_range_;
+  RenderSettings render_;
   CameraSpec start_;
   RegionGrid regions_;
   std::vector<int> owner_;
   std::vector<int> mine_;
+  MeshShape mesh_;
+
+  // With --emulate-network: waits until `seconds` after `start_wall_s` (wall clock), where
+  // `seconds` is the routed prediction for `bytes_to` of every rank (collective).
+  void hold_for_network(const std::vector<std::uint64_t>& bytes_to, double start_wall_s);
 };
 
 // Renders every frame; returns the reports at the root (empty elsewhere).

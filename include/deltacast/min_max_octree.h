@@ -19,13 +19,10 @@
 #include <glm/glm.hpp>
 
 #include "deltacast/grid.h"
+#include "deltacast/value_range.h"
 #include "deltacast/voxel_block.h"
 
 namespace deltacast {
-
-struct ValueRange {
-  float min = 0.0f, max = 0.0f;
-};
 
 class MinMaxOctree {
  public:

@@ -16,6 +16,7 @@
 #include "deltacast/exchange.h"
 #include "deltacast/mesh.h"
 #include "deltacast/network_model.h"
+#include "deltacast/raw_reader.h"
 #include "deltacast/ray_caster.h"
 #include "deltacast/regions.h"
 
@@ -29,8 +30,15 @@ enum class NetworkTime { Auto, Measured, Routed };
 struct Options {
   // Data
   std::string volume = "gaussian:128";
-  glm::ivec3 dims{128};
-  std::string sources_path;  // empty: the built-in sources
+  std::optional<RawSpec> raw;  // --dims/--type/--endian/--spacing/--header-skip, for FILE.raw
+  std::string sources_path;    // empty: the built-in sources
+  GridInfo grid = unit_cube_grid(glm::ivec3(128));  // from the volume's spec or file header
+  glm::ivec3 dims{128};                             // grid.dims
+  std::string volume_description;                   // one line: file, type, dims, spacing
+  // The transfer function's control-point values mapped onto [lo, hi]; for file volumes without
+  // --tf-range the built-in function is fitted to the data's range.
+  std::optional<glm::vec2> tf_range;
+  bool iso_given = false;
   // Decomposition
   std::optional<glm::ivec3> blocks;
   // Camera: eye/look-at default to a view of the whole volume box when not given.
@@ -46,12 +54,16 @@ struct Options {
   Assignment assignment = Assignment::Random;
   std::uint64_t seed = 1;
   ExchangeMethod exchange = ExchangeMethod::PointToPoint;  // measured faster, docs/ARCHITECTURE.md
+  WirePixelFormat wire_format = WirePixelFormat::Float32;
   bool redistribution_only = false;
   // Virtual Delta
   std::string mesh_text = "auto";
   Topology topology = Topology::Mesh;
   MachineParams machine;
   NetworkTime network_time = NetworkTime::Auto;
+  // Hold each exchange (redistribution and gather) until the routed mesh model's time for the
+  // bytes it moved has passed, so that wall time shows a Delta-like network.
+  bool emulate_network = false;
   // Output
   std::string output = "out/frame.exr";
   bool no_output = false;

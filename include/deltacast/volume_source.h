@@ -28,27 +28,10 @@
 #include "deltacast/gaussian_field.h"
 #include "deltacast/grid.h"
 #include "deltacast/scalar_type.h"
+#include "deltacast/value_range.h"
 #include "deltacast/volume_spec.h"
 
 namespace deltacast {
-
-// A closed range of values [min, max]; empty() until a value was included. Merge per-box ranges
-// (min of mins, max of maxes) to get the volume's range, e.g. by an allreduce.
-struct ValueRange {
-  float min = std::numeric_limits<float>::infinity();
-  float max = -std::numeric_limits<float>::infinity();
-
-  bool empty() const { return min > max; }
-  void include(float v) {
-    min = std::min(min, v);
-    max = std::max(max, v);
-  }
-  void include(const ValueRange& r) {
-    min = std::min(min, r.min);
-    max = std::max(max, r.max);
-  }
-  friend bool operator==(const ValueRange&, const ValueRange&) = default;
-};
 
 // The range of `values` (empty for no values).
 ValueRange value_range(std::span<const float> values);

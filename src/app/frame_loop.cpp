@@ -1,6 +1,7 @@
 #include "deltacast/frame_loop.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <thread>
@@ -14,6 +15,7 @@
 #include "deltacast/regions.h"
 #include "deltacast/report.h"
 #include "deltacast/visibility.h"
+#include "deltacast/volume_spec.h"
 #include "deltacast/voxel_block.h"
 
 namespace deltacast {
@@ -101,28 +103,108 @@ bool use_measured_network(const Options& o, int ranks) {
 
 RankScene build_scene(const Options& options, int rank, int ranks) {
   RankScene s;
-  s.grid = unit_cube_grid(options.dims);
-  s.blocks =
-      make_block_grid(options.dims, options.blocks.value_or(near_cubic_factorization(ranks)));
+  s.grid = options.grid;
+  s.blocks = make_block_grid(s.grid.dims, options.blocks.value_or(near_cubic_factorization(ranks)));
   s.owned = s.blocks.owned(rank);
   if (!options.redistribution_only) {
-    const GaussianField field = options.sources_path.empty()
-                                    ? default_gaussian_field()
-                                    : load_gaussian_sources(options.sources_path);
+    const auto source =
+        open_volume(options.volume, options.raw ? &*options.raw : nullptr, options.sources_path);
     const Box3i stored = s.blocks.stored(rank, ghost_voxels(options.render));
-    s.voxels = VoxelBlock(s.grid, stored, sample_field(field, s.grid, stored));
+    s.voxels = VoxelBlock(s.grid, stored, source->read_box(stored));
+    s.values = value_range(s.voxels.values());
+    s.octree = MinMaxOctree(s.voxels);
   }
   return s;
 }
 
+RenderSettings fit_render_settings(const Options& options, const ValueRange& data_range) {
+  RenderSettings r = options.render;
+  const bool analytic = names_gaussian_volume(options.volume);
+  if (!options.iso_given && !analytic && !data_range.empty()) {
+    r.iso.value = 0.5f * (data_range.min + data_range.max);
+  }
+  std::optional<glm::vec2> range = options.tf_range;
+  if (!range && !analytic && options.tf_path.empty() && !data_range.empty() &&
+      data_range.max > data_range.min) {
+    range = glm::vec2(data_range.min, data_range.max);
+  }
+  if (range) {
+    // Map the control points' own [first, last] onto [lo, hi].
+    std::vector<TfPoint> points = r.tf.points();
+    const float a = points.front().value, b = points.back().value;
+    const float scale = b > a ? (range->y - range->x) / (b - a) : 0.0f;
+    for (TfPoint& p : points) p.value = range->x + (p.value - a) * scale;
+    const auto unit = r.tf.unit_distance;
+    r.tf = TransferFunction(std::move(points), "--tf-range");
+    r.tf.unit_distance = unit;
+  }
+  return r;
+}
+
+namespace {
+
+// Runs `build` on every rank; if any rank threw a UserError, every rank throws AgreedUserError
+// with the message of the lowest such rank, so that all leave together and one line is shown.
+template <class F>
+auto agreed(Communicator& comm, F&& build) {
+  decltype(build()) value{};
+  std::string message;
+  try {
+    value = build();
+  } catch (const UserError& e) {
+    message = e.what();
+  }
+  const bool ok = message.empty();
+  if (comm.all_agree(ok)) return value;
+  const auto first = static_cast<int>(
+      comm.allreduce(static_cast<std::uint64_t>(ok ? comm.size() : comm.rank()), ReduceOp::Min));
+  std::uint64_t length = comm.rank() == first ? message.size() : 0;
+  length = comm.allreduce(length, ReduceOp::Max);
+  message.resize(length);
+  comm.broadcast(std::as_writable_bytes(std::span<char>(message.data(), message.size())), first);
+  throw AgreedUserError(message);
+}
+
+}  // namespace
+
 FramePipeline::FramePipeline(Communicator& comm, const Options& options)
     : comm_(comm),
       options_(options),
-      scene_(build_scene(options, comm.rank(), comm.size())),
+      scene_(agreed(comm, [&] { return build_scene(options, comm.rank(), comm.size()); })),
       start_(resolve_camera(options, scene_.grid)),
       regions_(make_region_grid(start_.width_px, start_.height_px, options.region_px)),
       owner_(assign_regions(regions_, comm.size(), options.assignment, options.seed)),
-      mine_(regions_of(owner_, comm.rank())) {}
+      mine_(regions_of(owner_, comm.rank())),
+      mesh_(parse_mesh_shape(options.mesh_text, comm.size(), options.topology)) {
+  if (!options.redistribution_only) {
+    double range[2] = {scene_.values.empty() ? 1e300 : static_cast<double>(scene_.values.min),
+                       scene_.values.empty() ? 1e300 : -static_cast<double>(scene_.values.max)};
+    comm.allreduce(std::span<double>(range, 2), ReduceOp::Min);
+    if (range[0] <= -range[1]) {
+      data_range_.include(static_cast<float>(range[0]));
+      data_range_.include(static_cast<float>(-range[1]));
+    }
+  }
+  render_ = fit_render_settings(options, data_range_);
+}
+
+void FramePipeline::hold_for_network(const std::vector<std::uint64_t>& bytes_to,
+                                     double start_wall_s) {
+  const auto n = static_cast<std::size_t>(comm_.size());
+  std::vector<std::size_t> sizes(n, n * sizeof(std::uint64_t));
+  const std::vector<std::byte> rows = comm_.gatherv(bytes_of(bytes_to), sizes, kRoot);
+  double seconds = 0.0;
+  if (comm_.rank() == kRoot) {
+    std::vector<std::uint64_t> traffic(n * n);
+    std::memcpy(traffic.data(), rows.data(), rows.size());
+    seconds = predict_redistribution(mesh_, traffic, comm_.size(), options_.machine).routed_s;
+  }
+  std::span<std::byte> wire(reinterpret_cast<std::byte*>(&seconds), sizeof seconds);
+  comm_.broadcast(wire, kRoot);
+  const double until = start_wall_s + seconds;
+  const double now = wall_seconds();
+  if (until > now) std::this_thread::sleep_for(std::chrono::duration<double>(until - now));
+}
 
 FrameResult FramePipeline::render(const Camera& camera) {
   FrameResult result;
@@ -140,12 +222,13 @@ FrameResult FramePipeline::render(const Camera& camera) {
       local.image = Image(camera.bounding_rect(owned_world_box(scene_.grid, scene_.owned)));
     } else {
       local.image =
-          render_block(camera, scene_.voxels, scene_.owned, options_.render, &render_stats);
+          render_block(camera, scene_.voxels, scene_.octree, scene_.owned, render_, &render_stats);
     }
     rec.phase[static_cast<int>(Phase::Render)] = clock.elapsed();
   }
   rec.local_image_px = static_cast<std::uint64_t>(local.image.rect().area());
   rec.rays = render_stats.rays;
+  rec.rays_cast = render_stats.rays_cast;
   rec.samples = render_stats.samples;
 
   // Redistribute. The barrier keeps the slowest renderer out of the exchange's time.
@@ -154,7 +237,14 @@ FrameResult FramePipeline::render(const Camera& camera) {
   std::vector<Fragment> fragments;
   {
     const PhaseClock clock;
-    fragments = redistribute(comm_, local, regions_, owner_, options_.exchange, &xs);
+    const double start = wall_seconds();
+    fragments =
+        redistribute(comm_, local, regions_, owner_, options_.exchange, &xs, options_.wire_format);
+    if (options_.emulate_network) {
+      std::vector<std::uint64_t> row = xs.bytes_to;
+      row.resize(static_cast<std::size_t>(comm_.size()), 0);
+      hold_for_network(row, start);
+    }
     rec.phase[static_cast<int>(Phase::Redistribute)] = clock.elapsed();
   }
   rec.bytes_sent = xs.bytes_sent;
@@ -179,9 +269,15 @@ FrameResult FramePipeline::render(const Camera& camera) {
     comm_.barrier();
     const std::uint64_t before = comm_.counters().bytes_sent;
     const PhaseClock clock;
+    const double start = wall_seconds();
     result.frame = gather(comm_, regions_, owner_, composited, kRoot);
-    rec.phase[static_cast<int>(Phase::Gather)] = clock.elapsed();
     rec.gather_bytes = comm_.counters().bytes_sent - before;
+    if (options_.emulate_network) {
+      std::vector<std::uint64_t> row(static_cast<std::size_t>(comm_.size()), 0);
+      if (comm_.rank() != kRoot) row[kRoot] = rec.gather_bytes;
+      hold_for_network(row, start);
+    }
+    rec.phase[static_cast<int>(Phase::Gather)] = clock.elapsed();
   }
   rec.frame_wall_s = frame_clock.elapsed().wall_s;
   return result;
@@ -192,7 +288,7 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
   const int ranks = comm.size();
   const bool root = rank == kRoot;
   FramePipeline pipeline(comm, options);
-  const MeshShape mesh = parse_mesh_shape(options.mesh_text, ranks, options.topology);
+  const MeshShape& mesh = pipeline.mesh();
   const bool measured = use_measured_network(options, ranks);
 
   std::vector<FrameReport> reports;

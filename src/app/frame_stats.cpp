@@ -65,6 +65,7 @@ FrameReport reduce_frame(int frame, const std::vector<RankFrameRecord>& records,
     f.bytes_kept_local += rec.bytes_kept_local;
     f.local_image_px += rec.local_image_px;
     f.rays += rec.rays;
+    f.rays_cast += rec.rays_cast;
     f.samples += rec.samples;
     f.gather_bytes += rec.gather_bytes;
     if (r != 0) gather_traffic[r * n] = rec.gather_bytes;

@@ -105,8 +105,14 @@ int main(int argc, char** argv) {
     deltacast::Options options;
     code = prepare(*comm, argc, argv, &options);
     if (code < 0) {
-      deltacast::run_frames(*comm, options, std::cout);
-      code = 0;
+      try {
+        deltacast::run_frames(*comm, options, std::cout);
+        code = 0;
+      } catch (const deltacast::AgreedUserError& e) {
+        // Every rank has it (bad data found while reading blocks): one line, a clean exit.
+        if (comm->rank() == deltacast::kRoot) print_error(e.what());
+        code = 2;
+      }
     }
   } catch (const std::exception& e) {
     // A failure on one rank mid-frame: the others may be waiting in a collective, so end the job.

@@ -11,6 +11,7 @@
 #include "deltacast/check.h"
 #include "deltacast/frame_loop.h"
 #include "deltacast/gaussian_field.h"
+#include "deltacast/volume_source.h"
 #include "deltacast/volume_spec.h"
 
 namespace deltacast {
@@ -144,6 +145,13 @@ ParseResult parse_options(int argc, const char* const* argv) {
                  "gaussian | gaussian:SIZE | gaussian:XxYxZ (the paper's analytic test data, "
                  "SIZE^3 or X*Y*Z voxels over the unit cube)")
       ->capture_default_str();
+  std::string raw_dims, raw_type, raw_endian, raw_spacing, raw_skip, tf_range;
+  app.add_option("--dims", raw_dims, "raw files: voxels X,Y,Z");
+  app.add_option("--type", raw_type,
+                 "raw files: uint8 | int8 | uint16 | int16 | uint32 | int32 | float32 | float64");
+  app.add_option("--endian", raw_endian, "raw files: little | big (default little)");
+  app.add_option("--spacing", raw_spacing, "raw files: voxel spacing SX,SY,SZ or S (default 1)");
+  app.add_option("--header-skip", raw_skip, "raw files: bytes to skip before the data (default 0)");
   app.add_option("--sources", o.sources_path,
                  "JSON file of Gaussian point and line sources replacing the built-in set");
   app.add_option("--blocks", blocks, "BX,BY,BZ blocks, product = ranks (default: near-cubic)");
@@ -177,6 +185,9 @@ ParseResult parse_options(int argc, const char* const* argv) {
       ->capture_default_str();
   app.add_option("--tf", o.tf_path,
                  "transfer function file for dvr mode (lines 'value r g b opacity'; see README)");
+  app.add_option("--tf-range", tf_range,
+                 "LO,HI: stretch the transfer function's values onto this data range (default for "
+                 "file volumes: the data's own range)");
   app.add_option("--opacity-unit", o.render.opacity_unit,
                  "world distance the transfer function's opacity refers to (default: largest "
                  "volume extent / 128)");
@@ -185,6 +196,19 @@ ParseResult parse_options(int argc, const char* const* argv) {
   app.add_option("--art", art,
                  "adaptive ray termination: stop a ray at this opacity; 1 = off (exact)")
       ->capture_default_str();
+  std::string octree = "on", adaptive = "off";
+  app.add_option("--octree", octree, "min/max octree empty-space skipping: on | off (exact)")
+      ->capture_default_str();
+  app.add_option("--adaptive", adaptive,
+                 "adaptive image-space sampling (Shu & Liu triangles): on | off (approximate)")
+      ->capture_default_str();
+  app.add_option("--adaptive-tolerance", o.render.adaptive_tolerance,
+                 "largest corner colour difference a triangle may have without subdividing")
+      ->capture_default_str();
+  app.add_option("--adaptive-lattice", o.render.adaptive_lattice_px,
+                 "coarse triangle lattice spacing in pixels, a power of two in [1, 64]")
+      ->capture_default_str();
+  app.add_option("--threads", o.render.threads, "render threads per rank")->capture_default_str();
   app.add_option("--region", o.region_px, "side of the square compositing regions in pixels")
       ->capture_default_str();
   app.add_option("--assign", assign,
@@ -195,6 +219,12 @@ ParseResult parse_options(int argc, const char* const* argv) {
   app.add_option("--exchange", exchange,
                  "redistribution transport: alltoallv | p2p (non-blocking point-to-point)")
       ->capture_default_str();
+  std::string wire = "float32";
+  app.add_option("--wire", wire,
+                 "pixel format on the wire: float32 (16 B/px) | half (8 B/px) | unorm8 (4 B/px)")
+      ->capture_default_str();
+  app.add_flag("--emulate-network", o.emulate_network,
+               "hold each exchange until the routed mesh model's time for its bytes has passed");
   app.add_flag("--redistribution-only", o.redistribution_only,
                "the paper's Sec. 5 test program: exchange the bounding rectangles' pixels "
                "without rendering or compositing");
@@ -247,11 +277,54 @@ ParseResult parse_options(int argc, const char* const* argv) {
   o.machine.hop_latency_s = hop_us * 1e-6;
   o.machine.message_overhead_s = overhead_us * 1e-6;
 
-  if (!names_gaussian_volume(o.volume)) {
-    throw UserError("--volume " + o.volume +
-                    " is not known: give gaussian, gaussian:SIZE or gaussian:XxYxZ");
+  const bool raw_given = !raw_dims.empty() || !raw_type.empty() || !raw_endian.empty() ||
+                         !raw_spacing.empty() || !raw_skip.empty();
+  if (raw_given) {
+    RawSpec raw;
+    if (!raw_dims.empty()) raw.dims = parse_raw_dims(raw_dims);
+    if (!raw_type.empty()) raw.type = parse_raw_type(raw_type);
+    if (!raw_endian.empty()) raw.byte_order = parse_raw_endian(raw_endian);
+    if (!raw_spacing.empty()) raw.spacing = parse_raw_spacing(raw_spacing);
+    if (!raw_skip.empty()) raw.header_skip_bytes = parse_raw_header_skip(raw_skip);
+    o.raw = raw;
   }
-  o.dims = parse_gaussian_spec(o.volume).dims;
+  if (!o.sources_path.empty() && names_gaussian_volume(o.volume)) {
+    (void)naming_option("--sources", [&] { return load_gaussian_sources(o.sources_path); });
+  }
+  {
+    // Opening reads only the header (and checks the file's size), so every rank can afford it.
+    const auto source = open_volume(o.volume, o.raw ? &*o.raw : nullptr, o.sources_path);
+    o.grid = source->grid();
+    o.dims = o.grid.dims;
+    o.volume_description = describe(source->description(), o.grid);
+  }
+  o.iso_given = app.count("--iso") > 0;
+  if (!tf_range.empty()) {
+    const auto parts = split(tf_range, ',');
+    glm::vec2 r(0.0f);
+    if (parts.size() != 2 || !parse_float(parts[0], &r.x) || !parse_float(parts[1], &r.y) ||
+        !(r.y > r.x)) {
+      throw UserError("--tf-range " + tf_range + " is not LO,HI with LO < HI: give it as 0,1200");
+    }
+    o.tf_range = r;
+  }
+  const auto on_off = [](const std::string& text, const char* option) {
+    if (text == "on") return true;
+    if (text == "off") return false;
+    throw UserError(std::string(option) + " " + text + " is not known: give on or off");
+  };
+  o.render.octree = on_off(octree, "--octree");
+  o.render.adaptive = on_off(adaptive, "--adaptive");
+  require(o.render.adaptive_tolerance >= 0.0f && std::isfinite(o.render.adaptive_tolerance),
+          "--adaptive-tolerance", str(o.render.adaptive_tolerance), "give a tolerance >= 0");
+  {
+    const int l = o.render.adaptive_lattice_px;
+    require(l >= 1 && l <= 64 && (l & (l - 1)) == 0, "--adaptive-lattice", std::to_string(l),
+            "give a power of two in [1, 64]");
+  }
+  require(o.render.threads >= 1 && o.render.threads <= 256, "--threads",
+          std::to_string(o.render.threads), "give 1 to 256 threads");
+  o.wire_format = naming_option("--wire", [&] { return parse_wire_pixel_format(wire); });
   if (!blocks.empty()) o.blocks = parse_ivec3(blocks, "--blocks", ',', "BX,BY,BZ such as 2,2,2");
   parse_image_size(image, &o.camera);
   if (!eye.empty()) {
@@ -327,16 +400,13 @@ ParseResult parse_options(int argc, const char* const* argv) {
   // The camera and the sources file are checked here, on every rank alike, so that no rank meets
   // them first in the middle of a frame, where it could only abort the job.
   {
-    const CameraSpec camera = resolve_camera(o, unit_cube_grid(o.dims));
+    const CameraSpec camera = resolve_camera(o, o.grid);
     try {
       (void)Camera(camera);
     } catch (const UserError& e) {
       throw UserError(std::string(e.what()) + " (eye " + str(camera.eye) + ", look-at " +
                       str(camera.look_at) + ", up " + str(camera.up) + ")");
     }
-  }
-  if (!o.sources_path.empty()) {
-    (void)naming_option("--sources", [&] { return load_gaussian_sources(o.sources_path); });
   }
 
   o.network_time = parse_choice<NetworkTime>(network_time, "--network-time",

@@ -116,6 +116,7 @@ std::string report_json(const Options& o, const std::vector<FrameReport>& frames
     fj["bytes_kept_local"] = f.bytes_kept_local;
     fj["local_image_px"] = f.local_image_px;
     fj["rays"] = f.rays;
+    fj["rays_cast"] = f.rays_cast;
     fj["samples"] = f.samples;
     fj["gather_bytes"] = f.gather_bytes;
     const auto prediction = [](const RedistributionPrediction& p) {
@@ -148,7 +149,7 @@ std::string report_csv(const std::vector<FrameReport>& frames) {
     }
   }
   s << ",frame_wall_s,bytes_sent,messages_sent,pixels_sent,fragments_sent,bytes_kept_local,"
-       "local_image_px,rays,samples,gather_bytes,busiest_link_bytes,bisection_bytes,"
+       "local_image_px,rays,rays_cast,samples,gather_bytes,busiest_link_bytes,bisection_bytes,"
        "delta_formula_s,delta_routed_s,delta_gather_routed_s,network_time_source,emulated_s,"
        "emulated_fps,wall_fps\n";
   s.precision(9);
@@ -161,8 +162,8 @@ std::string report_csv(const std::vector<FrameReport>& frames) {
     }
     s << "," << f.frame_wall_s << "," << f.bytes_sent << "," << f.messages_sent << ","
       << f.pixels_sent << "," << f.fragments_sent << "," << f.bytes_kept_local << ","
-      << f.local_image_px << "," << f.rays << "," << f.samples << "," << f.gather_bytes << ","
-      << f.redistribution.traffic.busiest_link_bytes << ","
+      << f.local_image_px << "," << f.rays << "," << f.rays_cast << "," << f.samples << ","
+      << f.gather_bytes << "," << f.redistribution.traffic.busiest_link_bytes << ","
       << f.redistribution.traffic.bisection_bytes << "," << f.redistribution.formula_s << ","
       << f.redistribution.routed_s << "," << f.gather.routed_s << "," << source_name(f.source)
       << "," << f.emulated_s << "," << f.emulated_fps() << "," << f.wall_fps() << "\n";

@@ -3,6 +3,7 @@ add_library(deltacast_render
   camera.cpp
   min_max_octree.cpp
   ray_caster.cpp
+  sample_range.cpp
   transfer_function.cpp)
 add_library(deltacast::render ALIAS deltacast_render)
 target_include_directories(deltacast_render PUBLIC ${PROJECT_SOURCE_DIR}/include)

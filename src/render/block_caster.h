@@ -14,22 +14,19 @@
 #include "deltacast/image.h"
 #include "deltacast/min_max_octree.h"
 #include "deltacast/ray_caster.h"
+#include "deltacast/sample_range.h"
 #include "deltacast/transfer_function.h"
 #include "deltacast/voxel_block.h"
 
 namespace deltacast::detail {
 
 // Everything about one ray that does not depend on the block, computed the same way by every
-// block so that sample positions agree bit for bit.
-struct RaySetup {
-  glm::vec3 u_origin;   // ray origin in continuous index space
-  glm::vec3 u_dir;      // world-unit ray step in index space
-  glm::vec3 dir;        // world direction
-  glm::vec3 inv_u_dir;  // 1 / u_dir, for estimates only (never for sample positions)
-  float t0;             // first sample
+// block so that sample positions agree bit for bit (sample_range.h).
+struct RaySetup : SampleRay {
+  glm::vec3 inv_u_dir{0.0f};  // 1 / u_dir, for estimates only (never for sample positions)
 };
 
-bool setup_ray(const Ray& ray, const GridInfo& grid, RaySetup* out);
+bool setup_ray(const Ray& ray, const GridInfo& grid, float dt, RaySetup* out);
 
 // Trilinear reads of a VoxelBlock in the form the inner loop wants: the cell and fraction of a
 // position are found once and serve both the octree lookup and the read. Values equal

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -52,16 +53,9 @@ Interval intersect_box(const glm::vec3& origin, const glm::vec3& dir, const glm:
 
 namespace detail {
 
-bool setup_ray(const Ray& ray, const GridInfo& grid, RaySetup* out) {
-  const glm::vec3 inv_spacing = 1.0f / grid.spacing;
-  out->u_origin = (ray.origin - grid.origin) * inv_spacing - 0.5f;
-  out->u_dir = ray.dir * inv_spacing;
-  out->dir = ray.dir;
+bool setup_ray(const Ray& ray, const GridInfo& grid, float dt, RaySetup* out) {
+  if (!make_sample_ray(ray, grid, dt, out)) return false;
   out->inv_u_dir = 1.0f / out->u_dir;
-  const Interval whole =
-      intersect_box(out->u_origin, out->u_dir, glm::vec3(-0.5f), glm::vec3(grid.dims) - 0.5f);
-  if (whole.empty() || whole.t1 < 0.0f) return false;
-  out->t0 = std::max(whole.t0, 0.0f);
   return true;
 }
 
@@ -184,22 +178,18 @@ std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64
 
 Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats) const {
   RaySetup r;
-  if (!setup_ray(ray, voxels_.grid(), &r)) return {};
-  const Interval in_block = intersect_box(r.u_origin, r.u_dir, box_lo_, box_hi_);
-  if (in_block.empty() || in_block.t1 < r.t0) return {};
-  // Candidate sample numbers, one wider on each side than the interval says: ownership is then
-  // decided by the position test alone, the same way in every block.
-  const float first = std::max(in_block.t0, r.t0);
-  const auto k_lo =
-      std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((first - r.t0) / dt_)) - 1);
-  const auto k_hi = static_cast<std::int64_t>(std::ceil((in_block.t1 - r.t0) / dt_)) + 1;
+  if (!setup_ray(ray, voxels_.grid(), dt_, &r)) return {};
+  // The owned run of samples, decided from their float positions (sample_range.h).
+  const SampleRun run = owned_samples(r, box_lo_, box_hi_);
+  if (run.empty()) return {};
+  const std::int64_t k_lo = run.begin, k_hi = run.end - 1;
   ++stats.rays;
   return settings_.mode == RenderMode::Dvr ? cast_dvr(r, k_lo, k_hi, stats)
                                            : cast_iso(r, k_lo, k_hi, stats);
 }
 
 namespace {
-inline bool inside(const glm::vec3& u, const glm::vec3& lo, const glm::vec3& hi) {
+[[maybe_unused]] inline bool inside(const glm::vec3& u, const glm::vec3& lo, const glm::vec3& hi) {
   return u.x >= lo.x && u.y >= lo.y && u.z >= lo.z && u.x < hi.x && u.y < hi.y && u.z < hi.z;
 }
 }  // namespace
@@ -211,10 +201,7 @@ Rgba BlockCaster::cast_dvr(const RaySetup& r, std::int64_t k_lo, std::int64_t k_
   const float art = settings_.art_threshold;
   for (std::int64_t k = k_lo; k <= k_hi;) {
     const glm::vec3 u = position(r, k);
-    if (!inside(u, box_lo_, box_hi_)) {
-      ++k;
-      continue;
-    }
+    assert(inside(u, box_lo_, box_hi_));
     glm::vec3 f;
     const glm::ivec3 c = sampler_.cell(u, &f);
     if (skipping_) {
@@ -248,11 +235,7 @@ Rgba BlockCaster::cast_iso(const RaySetup& r, std::int64_t k_lo, std::int64_t k_
   float prev = 0.0f;
   for (std::int64_t k = k_lo; k <= k_hi;) {
     const glm::vec3 u = position(r, k);
-    if (!inside(u, box_lo_, box_hi_)) {
-      have_prev = false;
-      ++k;
-      continue;
-    }
+    assert(inside(u, box_lo_, box_hi_));
     glm::vec3 f;
     const glm::ivec3 c = sampler_.cell(u, &f);
     if (skipping_ && have_prev) {

@@ -20,7 +20,8 @@ bool make_sample_ray(const Ray& ray, const GridInfo& grid, float dt, SampleRay* 
   out->t0 = std::max(whole.t0, 0.0f);
   // Two samples of slack past the exit: the run search below decides ownership exactly, this
   // only bounds it, the same way for every block.
-  const double span = (static_cast<double>(whole.t1) - static_cast<double>(out->t0)) / dt;
+  const double span =
+      (static_cast<double>(whole.t1) - static_cast<double>(out->t0)) / static_cast<double>(dt);
   out->k_max = static_cast<std::int64_t>(std::ceil(span)) + 2;
   return true;
 }
@@ -62,7 +63,7 @@ SampleRun owned_samples(const SampleRay& ray, const glm::vec3& lo, const glm::ve
   SampleRun run{0, ray.k_max + 1};
   for (int a = 0; a < 3 && !run.empty(); ++a) {
     const float d = ray.u_dir[a];
-    const float o = ray.u_origin[a];
+    const double dd = static_cast<double>(d), o = static_cast<double>(ray.u_origin[a]);
     if (d == 0.0f) {
       const float u = ray.position(0)[a];
       if (!(u >= lo[a] && u < hi[a])) return {};
@@ -71,8 +72,8 @@ SampleRun owned_samples(const SampleRay& ray, const glm::vec3& lo, const glm::ve
     const auto coord = [&](std::int64_t k) { return ray.position(k)[a]; };
     // Real-arithmetic guess of the sample number where the coordinate reaches x.
     const auto guess = [&](float x) {
-      return (static_cast<double>(x) - o - static_cast<double>(ray.t0) * d) /
-             (static_cast<double>(ray.dt) * d);
+      return (static_cast<double>(x) - o - static_cast<double>(ray.t0) * dd) /
+             (static_cast<double>(ray.dt) * dd);
     };
     std::int64_t begin = 0, end = 0;
     if (d > 0.0f) {

@@ -3,18 +3,18 @@
 # Options: defaults, where each value lands, every bad value refused with one line; frame paths.
 deltacast_add_unit_test(NAME options_test SOURCES options_test.cpp LIBS deltacast::app)
 
+# Per-frame reduction, emulated time and the report formats.
+deltacast_add_unit_test(NAME frame_stats_test SOURCES frame_stats_test.cpp
+                        LIBS deltacast::app nlohmann_json::nlohmann_json)
+
 # Bad-input matrix: the executable under mpiexec with inputs a user can get wrong. Each run must
 # end, exit non-zero, print one error line from rank 0 and leave no file behind.
-find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
-  foreach(np IN ITEMS 1 4)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(np IN ITEMS 1 4)
     add_test(NAME app_bad_input.np${np}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_matrix.py
                      --exe $<TARGET_FILE:deltacast> --ranks ${np}
                      -- ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${DELTACAST_MPIEXEC_FLAGS})
     set_tests_properties(app_bad_input.np${np} PROPERTIES TIMEOUT 600 PROCESSORS 1 LABELS mpi
                          ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-  endforeach()
-else()
-  message(STATUS "Python 3 not found: the app_bad_input tests are not registered")
-endif()
+endforeach()

@@ -1,0 +1,239 @@
+// Partition invariance (DESIGN.md invariant 1) and counted bytes (invariant 5), under mpirun.
+//
+// Every rank runs the whole pipeline for a set of scenes; the root also renders each scene with
+// the one-rank pipeline (a SerialCommunicator) and compares. Every rank checks its own reported
+// redistribution bytes against a count it makes from the rectangles. Verdicts are reduced over
+// ranks, so a failure anywhere fails the test on every rank.
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "deltacast/camera.h"
+#include "deltacast/frame_loop.h"
+#include "deltacast/mpi_communicator.h"
+#include "deltacast/options.h"
+#include "deltacast/ray_caster.h"
+#include "deltacast/regions.h"
+#include "deltacast/serial_communicator.h"
+#include "deltacast/wire_format.h"
+
+namespace {
+
+using namespace deltacast;
+
+struct Scene {
+  std::string name;
+  std::vector<std::string> args;
+  float tolerance;  // max abs channel difference allowed against the one-rank frame
+};
+
+Options options_of(const std::vector<std::string>& args) {
+  std::vector<const char*> argv{"deltacast"};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  argv.push_back("--no-output");
+  return parse_options(static_cast<int>(argv.size()), argv.data()).options;
+}
+
+// Max abs channel difference, and where it is.
+float max_difference(const Image& a, const Image& b, int* worst_x, int* worst_y) {
+  if (!(a.rect() == b.rect())) return 1e30f;
+  float m = 0.0f;
+  for (int y = a.rect().y0; y < a.rect().y1; ++y) {
+    for (int x = a.rect().x0; x < a.rect().x1; ++x) {
+      const Rgba& p = a.at(x, y);
+      const Rgba& q = b.at(x, y);
+      const float d = std::max(
+          {std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b), std::abs(p.a - q.a)});
+      if (d > m) {
+        m = d;
+        *worst_x = x;
+        *worst_y = y;
+      }
+    }
+  }
+  return m;
+}
+
+float max_alpha(const Image& a) {
+  float m = 0.0f;
+  for (const Rgba& p : a.pixels()) m = std::max(m, p.a);
+  return m;
+}
+
+// The wire bytes this rank must send: for every region another rank owns, the part of this
+// rank's bounding rectangle inside it, if any, as header + 16 bytes per pixel.
+std::uint64_t expected_bytes(const Rect& mine, const RegionGrid& grid,
+                             const std::vector<int>& owner, int rank, WirePixelFormat format) {
+  const std::uint64_t pixel_bytes = format == WirePixelFormat::Float32 ? 16
+                                    : format == WirePixelFormat::Half  ? 8
+                                                                       : 4;
+  std::uint64_t bytes = 0;
+  for (int r = 0; r < grid.count(); ++r) {
+    if (owner[static_cast<std::size_t>(r)] == rank) continue;
+    const Rect part = intersect(intersect(mine, grid.screen()), grid.rect(r));
+    if (!part.empty()) {
+      bytes += 32 + pixel_bytes * static_cast<std::uint64_t>(part.area());
+    }
+  }
+  return bytes;
+}
+
+int run_scene(Communicator& comm, const Scene& scene) {
+  int failures = 0;
+  const bool root = comm.rank() == kRoot;
+  const Options options = options_of(scene.args);
+  validate_for_ranks(options, comm.size());
+  FramePipeline pipeline(comm, options);
+  const Camera camera(pipeline.start_camera());
+  const FrameResult result = pipeline.render(camera);
+
+  // Bytes reported = bytes of the non-empty fragments, counted here from the rectangles.
+  const Rect rect =
+      camera.bounding_rect(owned_world_box(pipeline.scene().grid, pipeline.scene().owned));
+  const std::vector<int> owner =
+      assign_regions(pipeline.regions(), comm.size(), options.assignment, options.seed);
+  const std::uint64_t expected = expected_bytes(rect, pipeline.regions(), owner, comm.rank(), options.wire_format);
+  if (result.record.bytes_sent != expected) {
+    std::fprintf(stderr, "[%s] rank %d reported %llu bytes sent, counted %llu\n",
+                 scene.name.c_str(), comm.rank(),
+                 static_cast<unsigned long long>(result.record.bytes_sent),
+                 static_cast<unsigned long long>(expected));
+    ++failures;
+  }
+
+  if (root) {
+    SerialCommunicator serial;
+    FramePipeline one(serial, options);
+    const Image reference = one.render(camera).frame;
+    int wx = 0, wy = 0;
+    const float diff = max_difference(result.frame, reference, &wx, &wy);
+    const float alpha = max_alpha(reference);
+    const bool ok = diff <= scene.tolerance && alpha > 0.2f;
+    std::printf("[%s] %d ranks: max abs difference %.3g (allowed %.3g), max alpha %.3f: %s\n",
+                scene.name.c_str(), comm.size(), static_cast<double>(diff),
+                static_cast<double>(scene.tolerance), static_cast<double>(alpha),
+                ok ? "ok" : "FAILED");
+    if (!ok) {
+      ++failures;
+      if (diff < 1e29f) {
+        const Rgba p = result.frame.at(wx, wy), q = reference.at(wx, wy);
+        std::printf("  worst pixel (%d, %d): %g %g %g %g against %g %g %g %g\n", wx, wy,
+                    static_cast<double>(p.r), static_cast<double>(p.g), static_cast<double>(p.b),
+                    static_cast<double>(p.a), static_cast<double>(q.r), static_cast<double>(q.g),
+                    static_cast<double>(q.b), static_cast<double>(q.a));
+      }
+    }
+  }
+  return failures;
+}
+
+// A blob and a ridge on a 23 x 17 x 29 lattice, as big-endian uint16 raw and as a float32 NRRD
+// with spacings and an origin.
+void write_test_volumes(const std::string& stem) {
+  const int nx = 23, ny = 17, nz = 29;
+  std::vector<float> v;
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        const float dx = static_cast<float>(x) - 11.0f, dy = static_cast<float>(y) - 8.0f,
+                    dz = static_cast<float>(z) - 13.0f;
+        const float blob = std::exp(-(dx * dx + dy * dy + dz * dz) / 40.0f);
+        const float ridge = std::exp(-((dx - dz * 0.5f) * (dx - dz * 0.5f) + dy * dy) / 6.0f);
+        v.push_back(60000.0f * std::max(blob, 0.8f * ridge));
+      }
+    }
+  }
+  std::FILE* raw = std::fopen((stem + ".raw").c_str(), "wb");
+  for (float f : v) {
+    const auto q = static_cast<std::uint16_t>(f);
+    const unsigned char be[2] = {static_cast<unsigned char>(q >> 8),
+                                 static_cast<unsigned char>(q & 0xff)};
+    std::fwrite(be, 1, 2, raw);
+  }
+  std::fclose(raw);
+  std::FILE* nrrd = std::fopen((stem + ".nrrd").c_str(), "wb");
+  std::fprintf(nrrd,
+               "NRRD0004\ntype: float\ndimension: 3\nsizes: %d %d %d\nspacings: 0.5 0.7 0.4\n"
+               "space origin: (1,-2,0.5)\nendian: little\nencoding: raw\n\n",
+               nx, ny, nz);
+  std::fwrite(v.data(), sizeof(float), v.size(), nrrd);
+  std::fclose(nrrd);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int failures = 0;
+  {
+    auto comm = make_mpi_communicator();
+    const std::vector<std::string> base{"--image", "72x64", "--region", "8"};
+    // Exact frames: adaptive ray termination off, unless the scene sets it.
+    const auto with = [&](std::vector<std::string> extra) {
+      std::vector<std::string> a = base;
+      a.insert(a.end(), extra.begin(), extra.end());
+      if (std::find(a.begin(), a.end(), "--art") == a.end()) a.insert(a.end(), {"--art", "1"});
+      if (std::find(a.begin(), a.end(), "--volume") == a.end()) {
+        a.insert(a.end(), {"--volume", "gaussian:40"});
+      }
+      return a;
+    };
+    std::vector<Scene> scenes;
+    for (const char* mode : {"iso", "dvr"}) {
+      const std::string m = mode;
+      scenes.push_back({m + " oblique perspective", with({"--mode", m}), 1e-5f});
+      scenes.push_back({m + " orthographic",
+                        with({"--mode", m, "--ortho", "1.3", "--eye", "1.9,-0.7,1.4"}), 1e-5f});
+      scenes.push_back({m + " eye inside the volume",
+                        with({"--mode", m, "--eye", "0.45,0.52,0.57", "--look-at", "0.7,0.3,0.2",
+                              "--fovy", "80"}),
+                        1e-5f});
+      scenes.push_back(
+          {m + " non-cubic volume, blocks do not divide",
+           with({"--mode", m, "--volume", "gaussian:37x29x23", "--eye", "-1.2,1.6,2.2"}), 1e-5f});
+      scenes.push_back({m + " p2p exchange, contiguous regions",
+                        with({"--mode", m, "--exchange", "p2p", "--assign", "contiguous"}), 1e-5f});
+    }
+    scenes.push_back({"iso octree off, 2 threads, half-float wire",
+                      with({"--octree", "off", "--threads", "2", "--wire", "half"}),
+                      1e-5f + 3.0f / 2048.0f});
+    // With adaptive ray termination at T each image stops short of the exact one by at most
+    // 1 - T per channel (colours are at most 1), so the two frames differ by at most 1 - T.
+    scenes.push_back({"dvr with termination at 0.9",
+                      with({"--mode", "dvr", "--art", "0.9", "--opacity-unit", "0.004"}),
+                      0.1f + 1e-5f});
+    scenes.push_back({"iso translucent surfaces with termination at 0.9",
+                      with({"--surface-opacity", "0.6", "--art", "0.9"}), 0.1f + 1e-5f});
+    // File volumes: written by the root, read per block by every rank.
+    const std::string stem = "partition_volume_" + std::to_string(comm->size());
+    if (comm->rank() == kRoot) write_test_volumes(stem);
+    comm->barrier();
+    for (const char* mode : {"iso", "dvr"}) {
+      const std::string m = mode;
+      scenes.push_back({m + " raw file, odd dims, anisotropic spacing",
+                        with({"--mode", m, "--volume", stem + ".raw", "--dims", "23,17,29",
+                              "--type", "uint16", "--endian", "big", "--spacing", "1,1.5,0.75"}),
+                        1e-5f});
+      scenes.push_back({m + " NRRD file", with({"--mode", m, "--volume", stem + ".nrrd"}), 1e-5f});
+    }
+    for (const Scene& s : scenes) {
+      try {
+        failures += run_scene(*comm, s);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "[%s] rank %d: %s\n", s.name.c_str(), comm->rank(), e.what());
+        ++failures;
+      }
+    }
+    failures =
+        static_cast<int>(comm->allreduce(static_cast<std::uint64_t>(failures), ReduceOp::Sum));
+    if (comm->rank() == kRoot) {
+      std::printf("%s: %d failure(s) over all ranks\n", failures ? "FAILED" : "passed", failures);
+    }
+  }
+  MPI_Finalize();
+  return failures == 0 ? 0 : 1;
+}
