@@ -6,6 +6,7 @@
 #include "deltacast/communicator.h"
 #include "deltacast/image.h"
 #include "deltacast/regions.h"
+#include "deltacast/wire_format.h"
 
 namespace deltacast {
 
@@ -13,9 +14,11 @@ namespace deltacast {
 // regions_of(owner, rank), each covering grid.rect(region) (what composite() returns). Returns the
 // full screen image, rect {0, 0, width_px, height_px}, at `root` and an empty Image elsewhere. The
 // root knows what every rank owns and checks it received exactly that (InternalError otherwise).
-// The regions always travel as float32 (wire_format.h), whatever format redistribute() used:
-// they are the final image.
+// The regions travel in `format` (wire_format.h): float32 keeps the final image lossless; half or
+// unorm8 move 2 or 4 times fewer bytes (as a frame buffer of that depth would take them) and the
+// frame then holds the values rounded to that format.
 Image gather(Communicator& comm, const RegionGrid& grid, const std::vector<int>& owner,
-             const std::vector<Image>& my_region_images, int root = 0);
+             const std::vector<Image>& my_region_images, int root = 0,
+             WirePixelFormat format = WirePixelFormat::Float32);
 
 }  // namespace deltacast

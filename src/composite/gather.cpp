@@ -5,16 +5,8 @@
 #include "deltacast/wire_format.h"
 
 namespace deltacast {
-namespace {
-
-// The gathered regions are the final frame, written to EXR as float: they stay lossless whatever
-// format the redistribution used.
-constexpr WirePixelFormat kGatherFormat = WirePixelFormat::Float32;
-
-}  // namespace
-
 Image gather(Communicator& comm, const RegionGrid& grid, const std::vector<int>& owner,
-             const std::vector<Image>& my_region_images, int root) {
+             const std::vector<Image>& my_region_images, int root, WirePixelFormat format) {
   DELTACAST_CHECK_EQ(owner.size(), static_cast<std::size_t>(grid.count()));
   const std::vector<int> mine = regions_of(owner, comm.rank());
   DELTACAST_CHECK_EQ(my_region_images.size(), mine.size());
@@ -23,7 +15,7 @@ Image gather(Communicator& comm, const RegionGrid& grid, const std::vector<int>&
   for (std::size_t i = 0; i < mine.size(); ++i) {
     const Rect r = grid.rect(mine[i]);
     DELTACAST_CHECK(my_region_images[i].rect() == r);
-    append_fragment(bytes, kCompositedBlock, mine[i], my_region_images[i], r, kGatherFormat);
+    append_fragment(bytes, kCompositedBlock, mine[i], my_region_images[i], r, format);
   }
 
   std::vector<std::size_t> counts;
@@ -32,14 +24,14 @@ Image gather(Communicator& comm, const RegionGrid& grid, const std::vector<int>&
     for (int region = 0; region < grid.count(); ++region) {
       const int o = owner[static_cast<std::size_t>(region)];
       DELTACAST_CHECK(o >= 0 && o < comm.size());
-      counts[static_cast<std::size_t>(o)] += fragment_wire_bytes(grid.rect(region), kGatherFormat);
+      counts[static_cast<std::size_t>(o)] += fragment_wire_bytes(grid.rect(region), format);
     }
   }
   const std::vector<std::byte> all = comm.gatherv(bytes, counts, root);
   if (comm.rank() != root) return Image{};
 
   // Parts arrive in rank order, each rank's regions ascending: the same walk as regions_of.
-  const std::vector<Fragment> regions = decode_fragments(all, kGatherFormat);
+  const std::vector<Fragment> regions = decode_fragments(all, format);
   DELTACAST_CHECK_EQ(regions.size(), static_cast<std::size_t>(grid.count()));
   std::vector<int> expected;
   for (int rank = 0; rank < comm.size(); ++rank) {

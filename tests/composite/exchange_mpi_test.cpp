@@ -204,10 +204,17 @@ void check_case(Communicator& comm, const Case& c, WirePixelFormat format, Verdi
         composite(method == ExchangeMethod::Alltoallv ? first : fragments, regions_of(owner, me),
                   grid, visibility);
     const Image frame = gather(comm, grid, owner, regions, 0);
+    // Gathered in the wire format, the frame is the float frame rounded through that format.
+    const Image frame_in_format = gather(comm, grid, owner, regions, 0, format);
     if (me != 0) {
       v.expect(frame.empty(), what + ": non-root gather result not empty");
       continue;
     }
+    bool same_rounding = frame_in_format.rect() == frame.rect();
+    for (std::size_t i = 0; same_rounding && i < frame.pixels().size(); ++i) {
+      same_rounding = frame_in_format.pixels()[i] == wire_rounded(frame.pixels()[i], format);
+    }
+    v.expect(same_rounding, what + ": frame gathered in the wire format is not the rounded frame");
     // The oracles: every rank's image regenerated and blended per pixel front to back, once as
     // rendered and once rounded through the format (which the exchange must match to float
     // rounding); and how many fragments cover each pixel.
