@@ -16,3 +16,7 @@ deltacast_target_defaults(deltacast_sim)
 add_executable(deltacast-sim sim_main.cpp)
 target_link_libraries(deltacast-sim PRIVATE deltacast::sim)
 deltacast_target_defaults(deltacast-sim)
+
+add_executable(deltacast-model model_main.cpp)
+target_link_libraries(deltacast-model PRIVATE deltacast::mesh_map CLI11::CLI11)
+deltacast_target_defaults(deltacast-model)
