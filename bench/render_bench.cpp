@@ -4,6 +4,7 @@
 //
 //   render_bench [benchmark flags]                          the micro-benchmarks
 //   render_bench --table [--sizes 64,128,192,256] [--frames N] [--image PX] [--threads 1,2]
+//                        [--mode iso|dvr] [--accel none|art|octree|octree+art|oct+art+adaptive]
 //
 // Frame time is the wall time of render_block for the whole volume as one block (one rank),
 // with the octree built beforehand (its build time is printed once per size): the best of N
@@ -189,6 +190,7 @@ std::vector<int> parse_list(const std::string& s) {
 
 int run_table(int argc, char** argv) {
   std::vector<int> sizes{64, 128, 192, 256}, thread_counts{1, 2};
+  std::string only_mode, only_accel;  // empty: all
   int frames = 5, px = 256;
   float step = 0.5f;
   for (int i = 2; i < argc; ++i) {
@@ -204,11 +206,17 @@ int run_table(int argc, char** argv) {
       px = std::stoi(argv[++i]);
     } else if (a == "--step" && has_value) {
       step = std::stof(argv[++i]);
+    } else if (a == "--mode" && has_value) {
+      only_mode = argv[++i];
+    } else if (a == "--accel" && has_value) {
+      only_accel = argv[++i];
     } else {
-      std::fprintf(stderr,
-                   "render_bench --table: unknown or incomplete option '%s'; accepted: --sizes "
-                   "A,B,.. --threads A,B,.. --frames N --image PX --step VOXELS\n",
-                   a.c_str());
+      std::fprintf(
+          stderr,
+          "render_bench --table: unknown or incomplete option '%s'; accepted: --sizes "
+          "A,B,.. --threads A,B,.. --frames N --image PX --step VOXELS --mode iso|dvr --accel "
+          "NAME\n",
+          a.c_str());
       return 2;
     }
   }
@@ -228,7 +236,10 @@ int run_table(int argc, char** argv) {
                 s.octree.levels());
     const Camera camera(default_view(s.grid, px));
     for (RenderMode mode : {RenderMode::Iso, RenderMode::Dvr}) {
+      const char* mode_name = mode == RenderMode::Iso ? "iso" : "dvr";
+      if (!only_mode.empty() && only_mode != mode_name) continue;
       for (const Accel& acc : accels) {
+        if (!only_accel.empty() && only_accel != acc.name) continue;
         for (int threads : thread_counts) {
           RenderSettings settings;
           settings.mode = mode;
@@ -249,9 +260,8 @@ int run_table(int argc, char** argv) {
             total += ms;
           }
           const double samples = static_cast<double>(stats.samples);
-          std::printf("%5d %4s %-17s %3d %9.2f %9.2f %12.0f %10.1f %9.2f %8.1f\n", n,
-                      mode == RenderMode::Iso ? "iso" : "dvr", acc.name, threads, best,
-                      total / frames, samples, samples / (best * 1e3),
+          std::printf("%5d %4s %-17s %3d %9.2f %9.2f %12.0f %10.1f %9.2f %8.1f\n", n, mode_name,
+                      acc.name, threads, best, total / frames, samples, samples / (best * 1e3),
                       best * 1e6 * threads / std::max(samples, 1.0),
                       100.0 * static_cast<double>(stats.rays_cast) /
                           static_cast<double>(std::max<std::uint64_t>(stats.pixels, 1)));

@@ -10,10 +10,12 @@
 //
 // Accelerations, each named and switchable (RenderSettings):
 // - octree: samples inside min/max octree nodes that cannot contribute are jumped over (k moves
-//   forward on the same global grid). Exact: on and off give bit-identical images (DESIGN.md
-//   invariant 3). dvr skips a node when StepTable::transparent_over(min, max); iso skips the
-//   samples after the first one in a node with iso outside its range (max < iso or min >= iso),
-//   so every pair (k-1, k) that could hold a crossing is still compared.
+//   forward on the same global grid), and pixels whose ray meets no node that can contribute
+//   (the union of the contributing nodes' conservative screen rectangles) are not cast at all.
+//   Exact: on and off give bit-identical images (DESIGN.md invariant 3). dvr skips a node when
+//   StepTable::transparent_over(min, max); iso skips the samples after the first one in a node with
+//   iso outside its range (max < iso or min >= iso), so every pair (k-1, k) that could hold a
+//   crossing is still compared.
 // - art_threshold: adaptive ray termination; 1 is exact.
 // - adaptive: image-space adaptive sampling after Shu & Liu (isosceles right triangles over a
 //   lattice of adaptive_lattice_px pixels, anchored at global screen multiples of it). A triangle
@@ -73,10 +75,12 @@ struct RenderSettings {
 };
 
 struct RenderStats {
-  std::uint64_t rays = 0;       // rays that met the owned box
-  std::uint64_t samples = 0;    // samples taken (volume reads of owned positions)
-  std::uint64_t rays_cast = 0;  // rays traced (every pixel, or the lattice points when adaptive)
-  std::uint64_t pixels = 0;     // pixels of the local image
+  std::uint64_t rays = 0;     // rays that met the owned box
+  std::uint64_t samples = 0;  // samples taken (volume reads of owned positions)
+  // Rays traced: every pixel (or with adaptive the lattice points the subdivision asks for), less
+  // those the octree's screen mask shows to be empty.
+  std::uint64_t rays_cast = 0;
+  std::uint64_t pixels = 0;  // pixels of the local image
 };
 
 // The step between samples in world units.

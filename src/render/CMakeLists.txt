@@ -1,6 +1,7 @@
 add_library(deltacast_render
   adaptive_sampling.cpp
   camera.cpp
+  contribution_mask.cpp
   min_max_octree.cpp
   ray_caster.cpp
   sample_range.cpp

@@ -1,5 +1,7 @@
 #include "adaptive_sampling.h"
 
+#include "contribution_mask.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -11,85 +13,14 @@ namespace deltacast::detail {
 
 namespace {
 
-// Pixels of the block's image whose ray may meet an octree node that can contribute: the union of
-// the conservative screen rectangles of those nodes. A ray outside it only crosses skippable
-// nodes, so full sampling renders it exactly empty. Kept as a summed-area table for O(1) box
-// queries.
-class ContributionMask {
- public:
-  ContributionMask(const Camera& camera, const BlockCaster& caster, const GridInfo& grid,
-                   const Rect& rect)
-      : rect_(rect),
-        w_(rect.width()),
-        sums_(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(rect.height() + 1)) {
-    std::vector<int> marks(static_cast<std::size_t>(rect.area()), 0);
-    const MinMaxOctree& octree = *caster.octree();
-    const std::vector<std::uint8_t>& skip = caster.skippable();
-    // Descend from the root only into nodes that may contribute; a node whose rectangle is
-    // already small is marked whole rather than split further (still conservative).
-    const std::function<void(int, glm::ivec3)> visit = [&](int level, glm::ivec3 node) {
-      if (skip[octree.node_offset(level, node)] != 0) return;
-      const Rect r =
-          intersect(camera.bounding_rect(octree.node_world_box(grid, level, node)), rect);
-      if (r.empty()) return;
-      if (level == 0 || r.area() <= kMarkWholeAreaPx) {
-        for (int y = r.y0; y < r.y1; ++y) {
-          for (int x = r.x0; x < r.x1; ++x) marks[index(x, y)] = 1;
-        }
-        return;
-      }
-      const glm::ivec3 n = octree.node_counts(level - 1);
-      for (int dz = 0; dz < 2; ++dz) {
-        for (int dy = 0; dy < 2; ++dy) {
-          for (int dx = 0; dx < 2; ++dx) {
-            const glm::ivec3 c = 2 * node + glm::ivec3(dx, dy, dz);
-            if (glm::all(glm::lessThan(c, n))) visit(level - 1, c);
-          }
-        }
-      }
-    };
-    visit(octree.levels() - 1, glm::ivec3(0));
-    const int h = rect.height();
-    for (int y = 0; y < h; ++y) {
-      int row = 0;
-      for (int x = 0; x < w_; ++x) {
-        row += marks[static_cast<std::size_t>(y) * static_cast<std::size_t>(w_) +
-                     static_cast<std::size_t>(x)];
-        sum(x + 1, y + 1) = sum(x + 1, y) + row;
-      }
-    }
-  }
-
-  // Whether any pixel of [x0, x1) x [y0, y1) (global, clipped to the rect) is marked.
-  bool any(int x0, int y0, int x1, int y1) const {
-    x0 = std::max(x0, rect_.x0) - rect_.x0;
-    y0 = std::max(y0, rect_.y0) - rect_.y0;
-    x1 = std::min(x1, rect_.x1) - rect_.x0;
-    y1 = std::min(y1, rect_.y1) - rect_.y0;
-    if (x1 <= x0 || y1 <= y0) return false;
-    return sum(x1, y1) - sum(x0, y1) - sum(x1, y0) + sum(x0, y0) > 0;
-  }
-
- private:
-  static constexpr std::int64_t kMarkWholeAreaPx = 16;
-
-  std::size_t index(int x, int y) const {
-    return static_cast<std::size_t>(y - rect_.y0) * static_cast<std::size_t>(w_) +
-           static_cast<std::size_t>(x - rect_.x0);
-  }
-  int& sum(int x, int y) {
-    return sums_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w_ + 1) +
-                 static_cast<std::size_t>(x)];
-  }
-  int sum(int x, int y) const {
-    return sums_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w_ + 1) +
-                 static_cast<std::size_t>(x)];
-  }
-
-  Rect rect_;
-  int w_;
-  std::vector<int> sums_;
-};
+// The ray of pixel (x, y); not cast where the mask says it is exactly empty. Lattice points
+// outside the image rect are cast as they are.
+Rgba cast_point(const Camera& camera, const BlockCaster& caster, const ContributionMask& mask,
+                int x, int y, RenderStats& stats) {
+  if (mask.inside(x, y) && !mask.marked(x, y)) return {};
+  ++stats.rays_cast;
+  return caster.cast(camera.ray(x, y), stats);
+}
 
 bool hit(const Rgba& c) {
   return c.a > 0.0f;
@@ -155,8 +86,7 @@ class SquareSampler {
   }
   const Rgba& value(const glm::ivec2& p, RenderStats& stats) {
     if (!cast_[slot(p)]) {
-      put(p, caster_.cast(camera_.ray(x0_ + p.x, y0_ + p.y), stats));
-      ++stats.rays_cast;
+      put(p, cast_point(camera_, caster_, mask_, x0_ + p.x, y0_ + p.y, stats));
     }
     return values_[slot(p)];
   }
@@ -262,7 +192,7 @@ void cast_adaptive(const Camera& camera, const BlockCaster& caster, const Render
                    Image& image, RenderStats& stats) {
   const Rect rect = image.rect();
   const int s = settings.adaptive_lattice_px;
-  const ContributionMask mask(camera, caster, caster.grid(), rect);
+  const ContributionMask mask(camera, caster, rect);
   // The squares meeting the rect, anchored at global multiples of s.
   const int sx0 = floor_div(rect.x0, s), sy0 = floor_div(rect.y0, s);
   const int nx = floor_div(rect.x1 - 1, s) - sx0 + 1, ny = floor_div(rect.y1 - 1, s) - sy0 + 1;
@@ -275,8 +205,7 @@ void cast_adaptive(const Camera& camera, const BlockCaster& caster, const Render
       ny + 1, settings.threads,
       [&](int j, RenderStats& st) {
         for (int i = 0; i <= nx; ++i) {
-          point(i, j) = caster.cast(camera.ray((sx0 + i) * s, (sy0 + j) * s), st);
-          ++st.rays_cast;
+          point(i, j) = cast_point(camera, caster, mask, (sx0 + i) * s, (sy0 + j) * s, st);
         }
       },
       stats);

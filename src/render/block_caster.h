@@ -85,6 +85,7 @@ class BlockCaster {
   static constexpr std::uint8_t kSkipTransparent = 1, kSkipBelow = 1, kSkipAbove = 2;
   const std::vector<std::uint8_t>& skippable() const { return skip_; }
   const MinMaxOctree* octree() const { return octree_; }
+  const RenderSettings& settings() const { return settings_; }
   const GridInfo& grid() const { return voxels_.grid(); }
 
  private:

@@ -5,11 +5,13 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "adaptive_sampling.h"
 #include "block_caster.h"
+#include "contribution_mask.h"
 
 namespace deltacast {
 
@@ -309,14 +311,20 @@ void check_settings(const RenderSettings& settings) {
 }
 
 // Every row of `rect`, shared out to `threads` workers a row at a time; each pixel is computed
-// alone, so the image does not depend on the thread count.
-void cast_rows(const Camera& camera, const detail::BlockCaster& caster, int threads, Image& image,
+// alone, so the image does not depend on the thread count. With `mask`, pixels it leaves unmarked
+// are not cast: their rays are exactly empty, and the image already holds zero there.
+void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
+               const detail::ContributionMask* mask, int threads, Image& image,
                RenderStats& stats) {
   const Rect rect = image.rect();
   std::atomic<int> next_row{rect.y0};
   const auto work = [&](RenderStats& local) {
     for (int y = next_row++; y < rect.y1; y = next_row++) {
-      for (int x = rect.x0; x < rect.x1; ++x) image.at(x, y) = caster.cast(camera.ray(x, y), local);
+      for (int x = rect.x0; x < rect.x1; ++x) {
+        if (mask && !mask->marked(x, y)) continue;
+        image.at(x, y) = caster.cast(camera.ray(x, y), local);
+        ++local.rays_cast;
+      }
     }
   };
   const int workers = std::min(threads, rect.height());
@@ -329,8 +337,8 @@ void cast_rows(const Camera& camera, const detail::BlockCaster& caster, int thre
   for (const RenderStats& s : local) {
     stats.rays += s.rays;
     stats.samples += s.samples;
+    stats.rays_cast += s.rays_cast;
   }
-  stats.rays_cast += static_cast<std::uint64_t>(rect.area());
 }
 
 Image render_with(const Camera& camera, const VoxelBlock& voxels, const MinMaxOctree* octree,
@@ -345,7 +353,10 @@ Image render_with(const Camera& camera, const VoxelBlock& voxels, const MinMaxOc
   if (settings.adaptive) {
     detail::cast_adaptive(camera, caster, settings, image, local);
   } else {
-    cast_rows(camera, caster, settings.threads, image, local);
+    // Empty screen space is skipped with the octree, exactly (contribution_mask.h).
+    std::optional<detail::ContributionMask> mask;
+    if (settings.octree) mask.emplace(camera, caster, rect);
+    cast_rows(camera, caster, mask ? &*mask : nullptr, settings.threads, image, local);
   }
   if (stats) {
     stats->rays += local.rays;

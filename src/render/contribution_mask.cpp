@@ -1,0 +1,78 @@
+#include "contribution_mask.h"
+
+#include <algorithm>
+#include <functional>
+
+namespace deltacast::detail {
+
+namespace {
+// A node whose rectangle is already this small is marked whole rather than split further (still
+// conservative, and cheaper than projecting its children).
+constexpr std::int64_t kMarkWholeAreaPx = 16;
+}  // namespace
+
+ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& caster,
+                                   const Rect& rect)
+    : rect_(rect),
+      w_(rect.width()),
+      marks_(static_cast<std::size_t>(rect.area()), 0),
+      sums_(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(rect.height() + 1), 0) {
+  const RenderSettings& settings = caster.settings();
+  if (settings.mode == RenderMode::Iso && settings.step_vox > 1.0f) {
+    std::fill(marks_.begin(), marks_.end(), std::uint8_t{1});
+  } else {
+    const MinMaxOctree& octree = *caster.octree();
+    const GridInfo& grid = caster.grid();
+    const std::vector<std::uint8_t>& skip = caster.skippable();
+    // Descend from the root only into nodes that may contribute.
+    const std::function<void(int, glm::ivec3)> visit = [&](int level, glm::ivec3 node) {
+      if (skip[octree.node_offset(level, node)] != 0) return;
+      const Rect r =
+          intersect(camera.bounding_rect(octree.node_world_box(grid, level, node)), rect);
+      if (r.empty()) return;
+      if (level == 0 || r.area() <= kMarkWholeAreaPx) {
+        for (int y = r.y0; y < r.y1; ++y) {
+          std::fill_n(marks_.begin() + static_cast<std::ptrdiff_t>(index(r.x0, y)), r.width(),
+                      std::uint8_t{1});
+        }
+        return;
+      }
+      const glm::ivec3 n = octree.node_counts(level - 1);
+      for (int dz = 0; dz < 2; ++dz) {
+        for (int dy = 0; dy < 2; ++dy) {
+          for (int dx = 0; dx < 2; ++dx) {
+            const glm::ivec3 c = 2 * node + glm::ivec3(dx, dy, dz);
+            if (glm::all(glm::lessThan(c, n))) visit(level - 1, c);
+          }
+        }
+      }
+    };
+    visit(octree.levels() - 1, glm::ivec3(0));
+  }
+  const int h = rect.height();
+  for (int y = 0; y < h; ++y) {
+    int row = 0;
+    for (int x = 0; x < w_; ++x) {
+      row += marks_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w_) +
+                    static_cast<std::size_t>(x)];
+      sums_[sum_index(x + 1, y + 1)] = sums_[sum_index(x + 1, y)] + row;
+    }
+  }
+}
+
+bool ContributionMask::any(int x0, int y0, int x1, int y1) const {
+  x0 = std::max(x0, rect_.x0) - rect_.x0;
+  y0 = std::max(y0, rect_.y0) - rect_.y0;
+  x1 = std::min(x1, rect_.x1) - rect_.x0;
+  y1 = std::min(y1, rect_.y1) - rect_.y0;
+  if (x1 <= x0 || y1 <= y0) return false;
+  return sums_[sum_index(x1, y1)] - sums_[sum_index(x0, y1)] - sums_[sum_index(x1, y0)] +
+             sums_[sum_index(x0, y0)] >
+         0;
+}
+
+std::int64_t ContributionMask::count() const {
+  return sums_.empty() ? 0 : sums_.back();
+}
+
+}  // namespace deltacast::detail

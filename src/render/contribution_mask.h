@@ -1,0 +1,51 @@
+// Internal to deltacast::render: the pixels of a block's image whose ray may meet an octree node
+// that can contribute, for skipping empty screen space exactly.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "block_caster.h"
+#include "deltacast/camera.h"
+#include "deltacast/image.h"
+
+namespace deltacast::detail {
+
+// The union of the conservative screen rectangles (Camera::bounding_rect, grown by a pixel) of the
+// octree nodes that may contribute (BlockCaster::skippable() == 0). A ray outside it only meets
+// skippable nodes, so casting it gives exactly (0, 0, 0, 0): in dvr every sample it would take is
+// transparent; in iso every pair of consecutive samples lies in nodes whose ranges are on one side
+// of the isovalue, because with a step of at most one voxel per axis the cells of consecutive
+// samples share a voxel, so a node below and a node above the isovalue are never consecutive. With
+// a larger step in iso mode that argument fails, and the mask marks every pixel. Kept as per-pixel
+// marks and a summed-area table for O(1) box queries. Needs caster.octree().
+class ContributionMask {
+ public:
+  ContributionMask(const Camera& camera, const BlockCaster& caster, const Rect& rect);
+
+  bool inside(int x, int y) const { return rect_.contains(x, y); }
+  // Whether pixel (x, y) (global, inside the rect) may be non-empty.
+  bool marked(int x, int y) const { return marks_[index(x, y)] != 0; }
+  // Whether any pixel of [x0, x1) x [y0, y1) (global, clipped to the rect) is marked.
+  bool any(int x0, int y0, int x1, int y1) const;
+  // Marked pixels.
+  std::int64_t count() const;
+
+ private:
+  std::size_t index(int x, int y) const {
+    return static_cast<std::size_t>(y - rect_.y0) * static_cast<std::size_t>(w_) +
+           static_cast<std::size_t>(x - rect_.x0);
+  }
+  std::size_t sum_index(int x, int y) const {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(w_ + 1) +
+           static_cast<std::size_t>(x);
+  }
+
+  Rect rect_;
+  int w_;
+  std::vector<std::uint8_t> marks_;
+  std::vector<int> sums_;
+};
+
+}  // namespace deltacast::detail
