@@ -54,14 +54,19 @@ class AgreedUserError : public UserError {
 };
 
 // The render settings of a run once the data's value range (over all ranks) is known: a file
-// volume without --iso or --tf-range gets an isovalue and a transfer function fitted to it.
+// volume without --iso or --tf-range gets an isovalue and a transfer function fitted to it (the
+// built-in function or a preset; a --tf file is used as written).
 RenderSettings fit_render_settings(const Options& options, const ValueRange& data_range);
 
 struct FrameResult {
   Image frame;  // the whole screen at the root, empty elsewhere (and in redistribution-only runs)
   RankFrameRecord record;
   std::vector<std::uint64_t> bytes_to;  // redistribution bytes to each rank
+  Image local;                          // this rank's local image, kept only with --dump-local
 };
+
+// The camera of frame `frame`: from the --camera-path keys, else `start` orbited by --orbit.
+CameraSpec frame_camera(const Options& options, const CameraSpec& start, int frame);
 
 // One rank's share of the pipeline, set up once for a run.
 class FramePipeline {
@@ -95,7 +100,11 @@ class FramePipeline {
   void hold_for_network(const std::vector<std::uint64_t>& bytes_to, double start_wall_s);
 };
 
-// Renders every frame; returns the reports at the root (empty elsewhere).
+// Renders every frame; returns the reports at the root (empty elsewhere). With --dump-local every
+// rank first creates the folder and then writes its local image of each frame (a rank whose
+// block is off screen has an empty image and writes no file); failures are agreed on all ranks
+// (AgreedUserError). When `out` is std::cout, stdout is a terminal and --quiet is not given, rank
+// 0 keeps a progress line below the table, rewritten in place.
 std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, std::ostream& out);
 
 }  // namespace deltacast

@@ -32,7 +32,8 @@ struct RankFrameRecord {
   std::uint64_t rays = 0;            // rays that met the rank's block
   std::uint64_t rays_cast = 0;       // rays traced (fewer than the pixels with adaptive sampling)
   std::uint64_t samples = 0;
-  std::uint64_t gather_bytes = 0;  // sent to the root by the gather
+  std::uint64_t gather_bytes = 0;    // sent to the root by the gather
+  std::uint64_t peak_rss_bytes = 0;  // the rank's process peak resident set size so far
 };
 
 struct Spread {
@@ -52,6 +53,7 @@ struct FrameReport {
   std::uint64_t bytes_sent = 0, messages_sent = 0, pixels_sent = 0, fragments_sent = 0;
   std::uint64_t bytes_kept_local = 0, local_image_px = 0, rays = 0, rays_cast = 0, samples = 0;
   std::uint64_t gather_bytes = 0;
+  Spread peak_rss_bytes;  // over ranks
   // The virtual Delta.
   RedistributionPrediction redistribution;
   RedistributionPrediction gather;
@@ -59,6 +61,12 @@ struct FrameReport {
   double emulated_s = 0.0;
   double emulated_fps() const { return emulated_s > 0.0 ? 1.0 / emulated_s : 0.0; }
   double wall_fps() const { return frame_wall_s > 0.0 ? 1.0 / frame_wall_s : 0.0; }
+  // Load imbalance of the render phase: max over mean render CPU time (1 = balanced, N = one of
+  // N ranks does all the work; 0 when no rank rendered).
+  double render_imbalance() const {
+    const Spread& r = cpu_s[static_cast<int>(Phase::Render)];
+    return r.mean > 0.0 ? r.max / r.mean : 0.0;
+  }
 };
 
 // records: one per rank. traffic: ranks*ranks bytes of the redistribution (row = sender).

@@ -13,6 +13,7 @@
 #include <glm/glm.hpp>
 
 #include "deltacast/camera.h"
+#include "deltacast/camera_path.h"
 #include "deltacast/exchange.h"
 #include "deltacast/mesh.h"
 #include "deltacast/network_model.h"
@@ -26,6 +27,8 @@ enum class ExrPixelType { Half, Float };
 enum class ReportFormat { Json, Csv };
 // Which clock prices the network phases of the emulated frame time.
 enum class NetworkTime { Auto, Measured, Routed };
+// Where the transfer function comes from: the built-in one, a preset (--tf NAME) or a file.
+enum class TfSource { BuiltIn, Preset, File };
 
 struct Options {
   // Data
@@ -36,7 +39,8 @@ struct Options {
   glm::ivec3 dims{128};                             // grid.dims
   std::string volume_description;                   // one line: file, type, dims, spacing
   // The transfer function's control-point values mapped onto [lo, hi]; for file volumes without
-  // --tf-range the built-in function is fitted to the data's range.
+  // --tf-range the built-in function or a preset is fitted to the data's range (a --tf file is
+  // used as written).
   std::optional<glm::vec2> tf_range;
   bool iso_given = false;
   // Decomposition
@@ -46,9 +50,12 @@ struct Options {
   bool eye_given = false, look_at_given = false;
   int frames = 1;
   float orbit_deg = 0.0f;
+  std::string camera_path_file;           // --camera-path: keys instead of eye/look-at/orbit
+  std::optional<CameraPath> camera_path;  // parsed, every frame's camera checked
   // Rendering
   RenderSettings render;
-  std::string tf_path;
+  std::string tf_path;  // --tf as given: a preset name or a file
+  TfSource tf_source = TfSource::BuiltIn;
   // Redistribution
   int region_px = 16;
   Assignment assignment = Assignment::Random;
@@ -71,6 +78,7 @@ struct Options {
   ExrPixelType exr_type = ExrPixelType::Half;
   std::string report_path;
   ReportFormat report_format = ReportFormat::Json;
+  std::string dump_local_dir;  // --dump-local: every rank's local image of every frame
   bool quiet = false;
 };
 
@@ -89,5 +97,8 @@ void validate_for_ranks(const Options& options, int ranks);
 // The output file of frame `frame` of `frames`: the --output path itself for one frame, its %d or
 // %0Nd pattern filled in, or "name.NNNN.exr" when several frames share a plain path.
 std::string frame_path(const std::string& pattern, int frame, int frames);
+
+// The --dump-local file of rank `rank` for frame `frame`: DIR/frame.NNNN.rank.RRRR.exr.
+std::string dump_local_path(const std::string& dir, int frame, int rank);
 
 }  // namespace deltacast

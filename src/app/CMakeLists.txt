@@ -1,10 +1,28 @@
 # deltacast::app: options, the frame loop, timers, reports, EXR/PNG output; and the executable.
+# The transfer-function presets of data/tf/ are compiled in, so an installed binary needs no
+# source tree; editing a preset file re-runs the configure step.
+set(DELTACAST_TF_PRESETS gaussian ct-bone ct-skin mri)
+set(DELTACAST_TF_PRESET_ENTRIES "")
+foreach(preset IN LISTS DELTACAST_TF_PRESETS)
+  set(preset_file ${PROJECT_SOURCE_DIR}/data/tf/${preset}.tf)
+  file(READ ${preset_file} preset_text)
+  string(APPEND DELTACAST_TF_PRESET_ENTRIES
+         "      {\"${preset}\", R\"deltacast_tf(${preset_text})deltacast_tf\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${preset_file})
+endforeach()
+configure_file(tf_presets_table.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/tf_presets_table.cpp @ONLY)
+
 add_library(deltacast_app
+  camera_path.cpp
   frame_loop.cpp
   frame_stats.cpp
   image_io.cpp
   options.cpp
-  report.cpp)
+  peak_memory.cpp
+  progress.cpp
+  report.cpp
+  tf_presets.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/tf_presets_table.cpp)
 add_library(deltacast::app ALIAS deltacast_app)
 target_include_directories(deltacast_app PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(deltacast_app

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <iostream>
 #include <thread>
 
 #include "deltacast/compositing.h"
@@ -11,6 +13,8 @@
 #include "deltacast/gather.h"
 #include "deltacast/gaussian_field.h"
 #include "deltacast/image_io.h"
+#include "deltacast/peak_memory.h"
+#include "deltacast/progress.h"
 #include "deltacast/ray_caster.h"
 #include "deltacast/regions.h"
 #include "deltacast/report.h"
@@ -86,6 +90,12 @@ Attributes frame_attributes(const Options& o, const CameraSpec& c, int frame, in
           {"deltacast:frame", std::to_string(frame)}};
 }
 
+Attributes local_attributes(const Options& o, const CameraSpec& c, int frame, int rank, int ranks) {
+  Attributes a = frame_attributes(o, c, frame, ranks);
+  a.emplace_back("deltacast:rank", std::to_string(rank));
+  return a;
+}
+
 bool use_measured_network(const Options& o, int ranks) {
   switch (o.network_time) {
     case NetworkTime::Measured:
@@ -124,7 +134,7 @@ RenderSettings fit_render_settings(const Options& options, const ValueRange& dat
     r.iso.value = 0.5f * (data_range.min + data_range.max);
   }
   std::optional<glm::vec2> range = options.tf_range;
-  if (!range && !analytic && options.tf_path.empty() && !data_range.empty() &&
+  if (!range && !analytic && options.tf_source != TfSource::File && !data_range.empty() &&
       data_range.max > data_range.min) {
     range = glm::vec2(data_range.min, data_range.max);
   }
@@ -280,7 +290,16 @@ FrameResult FramePipeline::render(const Camera& camera) {
     rec.phase[static_cast<int>(Phase::Gather)] = clock.elapsed();
   }
   rec.frame_wall_s = frame_clock.elapsed().wall_s;
+  rec.peak_rss_bytes = peak_rss_bytes();
+  if (!options_.dump_local_dir.empty()) result.local = std::move(local.image);
   return result;
+}
+
+CameraSpec frame_camera(const Options& options, const CameraSpec& start, int frame) {
+  if (options.camera_path) {
+    return camera_path_frame(*options.camera_path, frame, options.frames, start);
+  }
+  return orbit(start, frame, options.orbit_deg);
 }
 
 std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, std::ostream& out) {
@@ -291,13 +310,38 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
   const MeshShape& mesh = pipeline.mesh();
   const bool measured = use_measured_network(options, ranks);
 
+  const bool dump = !options.dump_local_dir.empty();
+  if (dump) {
+    (void)agreed(comm, [&] {
+      prepare_output_path(dump_local_path(options.dump_local_dir, 0, rank), "--dump-local");
+      return 0;
+    });
+  }
+  const bool progress = root && !options.quiet && &out == &std::cout && stdout_is_terminal();
+  // Erases the progress line before the table goes on below it.
+  const auto clear_progress = [&] {
+    if (progress) out << "\r\033[K";
+  };
+  const double start_wall_s = wall_seconds();
+
   std::vector<FrameReport> reports;
   if (root && !options.quiet) {
     print_run_header(out, options, pipeline.scene().blocks, mesh, measured, ranks);
   }
+  if (progress) out << progress_line(0, options.frames, 0.0) << std::flush;
   for (int frame = 0; frame < options.frames; ++frame) {
-    const Camera camera(orbit(pipeline.start_camera(), frame, options.orbit_deg));
+    const Camera camera(frame_camera(options, pipeline.start_camera(), frame));
     const FrameResult result = pipeline.render(camera);
+    if (dump) {
+      (void)agreed(comm, [&] {
+        if (!result.local.rect().empty()) {
+          write_exr_window(dump_local_path(options.dump_local_dir, frame, rank), result.local,
+                           camera.width_px(), camera.height_px(), options.exr_type,
+                           local_attributes(options, camera.spec(), frame, rank, ranks));
+        }
+        return 0;
+      });
+    }
     const RankFrameRecord& rec = result.record;
     const Image& frame_image = result.frame;
 
@@ -318,6 +362,7 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
                                          static_cast<std::size_t>(ranks));
       std::memcpy(traffic.data(), all_rows.data(), all_rows.size());
       reports.push_back(reduce_frame(frame, records, traffic, mesh, options.machine, measured));
+      clear_progress();
       if (!options.quiet) print_frame_row(out, reports.back(), frame == 0);
       if (!options.redistribution_only && !options.no_output) {
         const std::string path = frame_path(options.output, frame, options.frames);
@@ -326,8 +371,13 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
         if (!options.png.empty())
           write_png(frame_path(options.png, frame, options.frames), frame_image);
       }
+      if (progress) {
+        out << progress_line(frame + 1, options.frames, wall_seconds() - start_wall_s)
+            << std::flush;
+      }
     }
   }
+  clear_progress();
   if (root && !options.quiet) print_summary(out, reports, measured);
   if (root && !options.report_path.empty()) write_report(options, reports, mesh);
   return reports;

@@ -54,6 +54,8 @@ FrameReport reduce_frame(int frame, const std::vector<RankFrameRecord>& records,
     f.cpu_s[p] = spread(records, [p](const RankFrameRecord& r) { return r.phase[p].cpu_s; });
     f.wall_s[p] = spread(records, [p](const RankFrameRecord& r) { return r.phase[p].wall_s; });
   }
+  f.peak_rss_bytes = spread(
+      records, [](const RankFrameRecord& r) { return static_cast<double>(r.peak_rss_bytes); });
   std::vector<std::uint64_t> gather_traffic(n * n, 0);
   for (std::size_t r = 0; r < n; ++r) {
     const RankFrameRecord& rec = records[r];

@@ -2,8 +2,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "deltacast/block_decomposition.h"
@@ -11,6 +14,7 @@
 #include "deltacast/check.h"
 #include "deltacast/frame_loop.h"
 #include "deltacast/gaussian_field.h"
+#include "deltacast/tf_presets.h"
 #include "deltacast/volume_source.h"
 #include "deltacast/volume_spec.h"
 
@@ -124,6 +128,29 @@ auto naming_option(const std::string& option, F&& parse) {
   }
 }
 
+// --dump-local is created by the frame loop, after every other check has passed, so that a run
+// refused here leaves nothing behind; this makes sure that creating it will work.
+void check_dump_folder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p(dir);
+  if (fs::exists(p, ec) && !fs::is_directory(p, ec)) {
+    throw UserError("--dump-local " + dir + " is not a folder: give a folder name");
+  }
+  // The deepest part of the path that exists must be a folder this process may write into.
+  fs::path existing = p;
+  while (!existing.empty() && !fs::exists(existing, ec)) existing = existing.parent_path();
+  if (existing.empty()) existing = ".";
+  if (!fs::is_directory(existing, ec)) {
+    throw UserError("--dump-local " + dir + ": cannot create the folder, " + existing.string() +
+                    " is not a folder");
+  }
+  if (::access(existing.c_str(), W_OK) != 0) {
+    throw UserError("--dump-local " + dir + ": the folder " + existing.string() +
+                    " is not writable");
+  }
+}
+
 }  // namespace
 
 ParseResult parse_options(int argc, const char* const* argv) {
@@ -167,6 +194,9 @@ ParseResult parse_options(int argc, const char* const* argv) {
   app.add_option("--orbit", o.orbit_deg,
                  "degrees the camera orbits the look-at point (about --up) per frame")
       ->capture_default_str();
+  app.add_option("--camera-path", o.camera_path_file,
+                 "keyframe file ('time eye look-at up fovy' per line, see README) interpolated "
+                 "over --frames; instead of --eye/--look-at/--up/--fovy/--orbit/--ortho");
   app.add_option("--mode", mode, "iso (isosurface) | dvr (direct volume rendering)")
       ->capture_default_str();
   app.add_option("--iso", o.render.iso.value, "isovalue (iso mode)")->capture_default_str();
@@ -184,7 +214,8 @@ ParseResult parse_options(int argc, const char* const* argv) {
   app.add_option("--shininess", o.render.iso.shininess, "Blinn-Phong specular exponent")
       ->capture_default_str();
   app.add_option("--tf", o.tf_path,
-                 "transfer function file for dvr mode (lines 'value r g b opacity'; see README)");
+                 "transfer function for dvr mode: a preset (" + tf_preset_names() +
+                     ") or a file (lines 'value r g b opacity'; see README)");
   app.add_option("--tf-range", tf_range,
                  "LO,HI: stretch the transfer function's values onto this data range (default for "
                  "file volumes: the data's own range)");
@@ -255,7 +286,10 @@ ParseResult parse_options(int argc, const char* const* argv) {
   app.add_option("--png", o.png, "also write a PNG preview (sRGB, over black)");
   app.add_option("--exr-type", exr_type, "EXR pixel type: half | float")->capture_default_str();
   app.add_option("--report", o.report_path, "per-frame report file: NAME.json or NAME.csv");
-  app.add_flag("--quiet", o.quiet, "print nothing but errors");
+  app.add_option("--dump-local", o.dump_local_dir,
+                 "folder for every rank's local image of every frame, as EXRs whose data window "
+                 "is the rank's bounding rectangle (frame.NNNN.rank.RRRR.exr)");
+  app.add_flag("--quiet", o.quiet, "print nothing but errors (no table, no progress line)");
   app.add_flag("--version", version, "print the version and exit");
 
   try {
@@ -365,8 +399,17 @@ ParseResult parse_options(int argc, const char* const* argv) {
   }
   require(o.render.iso.shininess >= 1.0f && o.render.iso.shininess <= 10000.0f, "--shininess",
           str(o.render.iso.shininess), "give an exponent in [1, 10000]");
-  if (!o.tf_path.empty()) {
+  if (find_tf_preset(o.tf_path) != nullptr) {
+    o.render.tf = load_tf_preset(o.tf_path);
+    o.tf_source = TfSource::Preset;
+  } else if (!o.tf_path.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(o.tf_path, ec)) {
+      throw UserError("--tf " + o.tf_path + " is neither a preset nor a file: give one of " +
+                      tf_preset_names() + " or a transfer function file");
+    }
     o.render.tf = naming_option("--tf", [&] { return load_transfer_function(o.tf_path); });
+    o.tf_source = TfSource::File;
   }
   if (app.count("--opacity-unit") > 0) {
     require(o.render.opacity_unit > 0.0f && std::isfinite(o.render.opacity_unit), "--opacity-unit",
@@ -396,6 +439,28 @@ ParseResult parse_options(int argc, const char* const* argv) {
           std::to_string(o.machine.hop_latency_s * 1e6), "give a latency >= 0");
   require(o.machine.message_overhead_s >= 0.0, "--message-overhead-us",
           std::to_string(o.machine.message_overhead_s * 1e6), "give an overhead >= 0");
+
+  if (!o.camera_path_file.empty()) {
+    for (const char* option : {"--eye", "--look-at", "--up", "--fovy", "--orbit", "--ortho"}) {
+      if (app.count(option) > 0) {
+        throw UserError(std::string(option) + " conflicts with --camera-path " +
+                        o.camera_path_file + ": the path gives every frame's camera");
+      }
+    }
+    o.camera_path =
+        naming_option("--camera-path", [&] { return load_camera_path(o.camera_path_file); });
+    for (int f = 0; f < o.frames; ++f) {
+      const CameraSpec c = camera_path_frame(*o.camera_path, f, o.frames, o.camera);
+      try {
+        (void)Camera(c);
+      } catch (const UserError& e) {
+        throw UserError("--camera-path " + o.camera_path_file + ": frame " + std::to_string(f) +
+                        " has no valid camera (eye " + str(c.eye) + ", look-at " + str(c.look_at) +
+                        ", up " + str(c.up) + "): " + e.what());
+      }
+    }
+  }
+  if (!o.dump_local_dir.empty()) check_dump_folder(o.dump_local_dir);
 
   // The camera and the sources file are checked here, on every rank alike, so that no rank meets
   // them first in the middle of a frame, where it could only abort the job.
@@ -479,6 +544,12 @@ void validate_for_ranks(const Options& o, int ranks) {
     }
   }
   (void)parse_mesh_shape(o.mesh_text, ranks, o.topology);
+}
+
+std::string dump_local_path(const std::string& dir, int frame, int rank) {
+  char name[64];
+  std::snprintf(name, sizeof name, "frame.%04d.rank.%04d.exr", frame, rank);
+  return (std::filesystem::path(dir) / name).string();
 }
 
 std::string frame_path(const std::string& pattern, int frame, int frames) {

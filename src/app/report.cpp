@@ -1,5 +1,6 @@
 #include "deltacast/report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -15,6 +16,7 @@ constexpr int kRender = static_cast<int>(Phase::Render);
 constexpr int kRedistribute = static_cast<int>(Phase::Redistribute);
 constexpr int kComposite = static_cast<int>(Phase::Composite);
 constexpr int kGather = static_cast<int>(Phase::Gather);
+constexpr double kMiB = 1024.0 * 1024.0;
 
 std::string fmt(const char* format, double v) {
   char buf[64];
@@ -76,6 +78,13 @@ void print_summary(std::ostream& out, const std::vector<FrameReport>& frames, bo
     routed += f.redistribution.routed_s;
     redist += f.wall_s[kRedistribute].max;
   }
+  double imbalance = 0.0, worst_imbalance = 0.0;
+  for (const FrameReport& f : frames) {
+    imbalance += f.render_imbalance();
+    worst_imbalance = std::max(worst_imbalance, f.render_imbalance());
+  }
+  // A process's peak only grows, so the last frame's figures are the run's.
+  const Spread& rss = frames.back().peak_rss_bytes;
   const double n = static_cast<double>(frames.size());
   out << "summary over " << frames.size() << " frame(s): emulated " << fmt("%.2f", n / emulated)
       << " fps (" << (measured ? "measured" : "routed") << " network), wall "
@@ -83,6 +92,10 @@ void print_summary(std::ostream& out, const std::vector<FrameReport>& frames, bo
       << " MB/frame, measured " << fmt("%.3f", 1e3 * redist / n) << " ms, Delta eq. "
       << fmt("%.3f", 1e3 * formula / n) << " ms, Delta routed " << fmt("%.3f", 1e3 * routed / n)
       << " ms\n";
+  out << "  render imbalance (max/mean render cpu) " << fmt("%.2f", imbalance / n) << " mean, "
+      << fmt("%.2f", worst_imbalance) << " worst frame; peak RSS per rank min/mean/max "
+      << fmt("%.1f", rss.min / kMiB) << "/" << fmt("%.1f", rss.mean / kMiB) << "/"
+      << fmt("%.1f", rss.max / kMiB) << " MiB\n";
 }
 
 std::string report_json(const Options& o, const std::vector<FrameReport>& frames,
@@ -119,6 +132,8 @@ std::string report_json(const Options& o, const std::vector<FrameReport>& frames
     fj["rays_cast"] = f.rays_cast;
     fj["samples"] = f.samples;
     fj["gather_bytes"] = f.gather_bytes;
+    fj["peak_rss_bytes"] = spread_json(f.peak_rss_bytes);
+    fj["render_imbalance"] = f.render_imbalance();
     const auto prediction = [](const RedistributionPrediction& p) {
       return nlohmann::json{{"formula_s", p.formula_s},
                             {"routed_s", p.routed_s},
@@ -151,7 +166,8 @@ std::string report_csv(const std::vector<FrameReport>& frames) {
   s << ",frame_wall_s,bytes_sent,messages_sent,pixels_sent,fragments_sent,bytes_kept_local,"
        "local_image_px,rays,rays_cast,samples,gather_bytes,busiest_link_bytes,bisection_bytes,"
        "delta_formula_s,delta_routed_s,delta_gather_routed_s,network_time_source,emulated_s,"
-       "emulated_fps,wall_fps\n";
+       "emulated_fps,wall_fps,peak_rss_min_bytes,peak_rss_mean_bytes,peak_rss_max_bytes,"
+       "render_imbalance\n";
   s.precision(9);
   for (const FrameReport& f : frames) {
     s << f.frame << "," << f.ranks;
@@ -166,7 +182,9 @@ std::string report_csv(const std::vector<FrameReport>& frames) {
       << f.gather_bytes << "," << f.redistribution.traffic.busiest_link_bytes << ","
       << f.redistribution.traffic.bisection_bytes << "," << f.redistribution.formula_s << ","
       << f.redistribution.routed_s << "," << f.gather.routed_s << "," << source_name(f.source)
-      << "," << f.emulated_s << "," << f.emulated_fps() << "," << f.wall_fps() << "\n";
+      << "," << f.emulated_s << "," << f.emulated_fps() << "," << f.wall_fps() << ","
+      << f.peak_rss_bytes.min << "," << f.peak_rss_bytes.mean << "," << f.peak_rss_bytes.max << ","
+      << f.render_imbalance() << "\n";
   }
   return s.str();
 }

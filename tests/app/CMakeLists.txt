@@ -18,3 +18,15 @@ foreach(np IN ITEMS 1 4)
     set_tests_properties(app_bad_input.np${np} PROPERTIES TIMEOUT 600 PROCESSORS 1 LABELS mpi
                          ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
+
+# Keyframed camera paths: format, interpolation, frame times, malformed files.
+deltacast_add_unit_test(NAME camera_path_test SOURCES camera_path_test.cpp LIBS deltacast::app)
+target_compile_definitions(camera_path_test PRIVATE DELTACAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Transfer-function presets: the embedded table, their range, selection and fitting.
+deltacast_add_unit_test(NAME tf_presets_test SOURCES tf_presets_test.cpp LIBS deltacast::app)
+target_compile_definitions(tf_presets_test PRIVATE DELTACAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Progress line, peak memory, render imbalance, report columns, dump file names.
+deltacast_add_unit_test(NAME run_feedback_test SOURCES run_feedback_test.cpp
+                        LIBS deltacast::app nlohmann_json::nlohmann_json)

@@ -195,6 +195,66 @@ TEST(ParseOptions, TransferFunctionFile) {
   EXPECT_FLOAT_EQ(parse_ok({"--tf", tf, "--opacity-unit", "0.1"}).render.opacity_unit, 0.1f);
 }
 
+TEST(ParseOptions, TransferFunctionPresets) {
+  EXPECT_EQ(parse_ok({}).tf_source, TfSource::BuiltIn);
+  for (const char* name : {"gaussian", "ct-bone", "ct-skin", "mri"}) {
+    const Options o = parse_ok({"--mode", "dvr", "--tf", name});
+    EXPECT_EQ(o.tf_source, TfSource::Preset) << name;
+    EXPECT_EQ(o.tf_path, name);
+  }
+  TempDir dir;
+  const std::string file = dir.write("mine.tf", "0 0 0 0 0\n1 1 1 1 0.5\n");
+  EXPECT_EQ(parse_ok({"--mode", "dvr", "--tf", file}).tf_source, TfSource::File);
+  expect_mentions(error_of({"--mode", "dvr", "--tf", "ct-lung"}),
+                  {"--tf ct-lung", "neither a preset nor a file", "ct-bone"});
+  expect_mentions(error_of({"--mode", "dvr", "--tf", dir.file("missing.tf")}),
+                  {"--tf", "missing.tf"});
+}
+
+TEST(ParseOptions, CameraPath) {
+  TempDir dir;
+  const std::string path = dir.write("fly.path",
+                                     "0 0.5,0.5,3 0.5,0.5,0.5 0,1,0 30\n"
+                                     "1 0.5,0.5,1.2 0.5,0.5,0.5 0,1,0 20\n");
+  const Options o = parse_ok({"--camera-path", path, "--frames", "3"});
+  ASSERT_TRUE(o.camera_path.has_value());
+  EXPECT_EQ(o.camera_path->keys.size(), 2u);
+  EXPECT_EQ(o.camera_path_file, path);
+  EXPECT_FALSE(parse_ok({}).camera_path.has_value());
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--orbit", "5"},
+                                                {"--eye", "1,2,3"},
+                                                {"--look-at", "0,0,0"},
+                                                {"--up", "0,0,1"},
+                                                {"--fovy", "40"},
+                                                {"--ortho", "1"}}) {
+    std::vector<std::string> args{"--camera-path", path};
+    args.insert(args.end(), extra.begin(), extra.end());
+    expect_mentions(error_of(args), {extra[0], "conflicts with --camera-path", "fly.path"});
+  }
+  expect_mentions(error_of({"--camera-path", dir.file("none.path")}),
+                  {"--camera-path", "none.path"});
+  const std::string bad = dir.write("bad.path", "0 0.5,0.5,3 0.5,0.5,0.5 0,1,0\n");
+  expect_mentions(error_of({"--camera-path", bad}), {"--camera-path", "bad.path", "line 1"});
+  // A frame between good keys whose camera is degenerate: eye meets look-at at t = 0.5.
+  const std::string meet = dir.write("meet.path",
+                                     "0 0,0,1 0,0,0 0,1,0 30\n"
+                                     "1 0,0,-1 0,0,0 0,1,0 30\n");
+  expect_mentions(error_of({"--camera-path", meet, "--frames", "3"}),
+                  {"--camera-path", "meet.path", "frame 1"});
+  (void)parse_ok({"--camera-path", meet, "--frames", "2"});
+}
+
+TEST(ParseOptions, DumpLocal) {
+  TempDir dir;
+  EXPECT_EQ(parse_ok({"--dump-local", dir.file("dump/deep")}).dump_local_dir,
+            dir.file("dump/deep"));
+  EXPECT_FALSE(fs::exists(dir.file("dump")));  // created by the frame loop, not by parsing
+  const std::string blocker = dir.write("blocker", "a file\n");
+  expect_mentions(error_of({"--dump-local", blocker}), {"--dump-local", "blocker", "not a folder"});
+  expect_mentions(error_of({"--dump-local", blocker + "/dump"}),
+                  {"--dump-local", "blocker", "cannot create"});
+}
+
 TEST(ParseOptions, SourcesFile) {
   const TempDir dir;
   const std::string json = dir.write(
