@@ -53,7 +53,8 @@ struct FrameReport {
   std::uint64_t bytes_sent = 0, messages_sent = 0, pixels_sent = 0, fragments_sent = 0;
   std::uint64_t bytes_kept_local = 0, local_image_px = 0, rays = 0, rays_cast = 0, samples = 0;
   std::uint64_t gather_bytes = 0;
-  Spread peak_rss_bytes;  // over ranks
+  Spread peak_rss_bytes;                              // over ranks
+  std::vector<std::uint64_t> peak_rss_bytes_by_rank;  // index = rank
   // The virtual Delta.
   RedistributionPrediction redistribution;
   RedistributionPrediction gather;

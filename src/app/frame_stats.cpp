@@ -70,6 +70,7 @@ FrameReport reduce_frame(int frame, const std::vector<RankFrameRecord>& records,
     f.rays_cast += rec.rays_cast;
     f.samples += rec.samples;
     f.gather_bytes += rec.gather_bytes;
+    f.peak_rss_bytes_by_rank.push_back(rec.peak_rss_bytes);
     if (r != 0) gather_traffic[r * n] = rec.gather_bytes;
   }
   const int ranks = static_cast<int>(n);

@@ -133,6 +133,7 @@ std::string report_json(const Options& o, const std::vector<FrameReport>& frames
     fj["samples"] = f.samples;
     fj["gather_bytes"] = f.gather_bytes;
     fj["peak_rss_bytes"] = spread_json(f.peak_rss_bytes);
+    fj["peak_rss_bytes_by_rank"] = f.peak_rss_bytes_by_rank;
     fj["render_imbalance"] = f.render_imbalance();
     const auto prediction = [](const RedistributionPrediction& p) {
       return nlohmann::json{{"formula_s", p.formula_s},

@@ -54,6 +54,8 @@ TEST(FrameStats, PeakMemoryAndRenderImbalance) {
   EXPECT_DOUBLE_EQ(f.peak_rss_bytes.max, 16.0 * 1024 * 1024);
   EXPECT_DOUBLE_EQ(f.peak_rss_bytes.mean, 13.0 * 1024 * 1024);
   // max 0.009 over mean 0.003
+  EXPECT_EQ(f.peak_rss_bytes_by_rank,
+            (std::vector<std::uint64_t>{10u << 20, 12u << 20, 14u << 20, 16u << 20}));
   EXPECT_NEAR(f.render_imbalance(), 3.0, 1e-12);
   EXPECT_EQ(FrameReport{}.render_imbalance(), 0.0);
 }
@@ -64,6 +66,7 @@ TEST(Report, CarriesPeakMemoryAndImbalance) {
   const auto j = nlohmann::json::parse(report_json(Options{}, frames, mesh));
   EXPECT_DOUBLE_EQ(j["frames"][1]["peak_rss_bytes"]["max"].get<double>(), 16.0 * 1024 * 1024);
   EXPECT_NEAR(j["frames"][0]["render_imbalance"].get<double>(), 3.0, 1e-12);
+  EXPECT_EQ(j["frames"][0]["peak_rss_bytes_by_rank"][3], 16u << 20);
 
   const std::string csv = report_csv(frames);
   const std::string header = csv.substr(0, csv.find('\n'));
