@@ -9,7 +9,8 @@
 // Frame time is the wall time of render_block for the whole volume as one block (one rank),
 // with the octree built beforehand (its build time is printed once per size): the best of N
 // frames, and their mean. Samples per second counts samples taken (volume reads of owned
-// positions) per second of that best frame.
+// positions) per second of that best frame. The image column is a digest of the frame's pixels,
+// for checking that a change to the caster leaves images bit-identical.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -188,6 +189,16 @@ std::vector<int> parse_list(const std::string& s) {
   return out;
 }
 
+// FNV-1a over the pixel bytes: equal digests across builds mean bit-identical images.
+std::uint32_t image_digest(const Image& image) {
+  std::uint32_t h = 2166136261u;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(image.pixels().data());
+  for (std::size_t i = 0; i < image.pixels().size() * sizeof(Rgba); ++i) {
+    h = (h ^ bytes[i]) * 16777619u;
+  }
+  return h;
+}
+
 int run_table(int argc, char** argv) {
   std::vector<int> sizes{64, 128, 192, 256}, thread_counts{1, 2};
   std::string only_mode, only_accel;  // empty: all
@@ -228,8 +239,8 @@ int run_table(int argc, char** argv) {
   std::printf(
       "# default view, perspective fovy 30, %dx%d, step %.2f voxel; best and mean of %d frames\n",
       px, px, static_cast<double>(step), frames);
-  std::printf("%5s %4s %-17s %3s %9s %9s %12s %10s %9s %8s\n", "size", "mode", "accel", "thr",
-              "best_ms", "mean_ms", "samples", "Msamp/s", "ns/samp", "rays%");
+  std::printf("%5s %4s %-17s %3s %9s %9s %12s %10s %9s %8s %8s\n", "size", "mode", "accel", "thr",
+              "best_ms", "mean_ms", "samples", "Msamp/s", "ns/samp", "rays%", "image");
   for (int n : sizes) {
     const Scene& s = scene(n);
     std::printf("# %d^3: octree built in %.1f ms (%d levels)\n", n, s.octree_build_ms,
@@ -250,21 +261,24 @@ int run_table(int argc, char** argv) {
           settings.threads = threads;
           double best = 1e300, total = 0.0;
           RenderStats stats;
+          std::uint32_t digest = 0;
           for (int f = 0; f < frames; ++f) {
             stats = {};
             const auto start = std::chrono::steady_clock::now();
             const Image image = render_block(camera, s.voxels, s.octree, s.all, settings, &stats);
             const double ms = ms_since(start);
             benchmark::DoNotOptimize(image.pixels().data());
+            digest = image_digest(image);
             best = std::min(best, ms);
             total += ms;
           }
           const double samples = static_cast<double>(stats.samples);
-          std::printf("%5d %4s %-17s %3d %9.2f %9.2f %12.0f %10.1f %9.2f %8.1f\n", n, mode_name,
-                      acc.name, threads, best, total / frames, samples, samples / (best * 1e3),
-                      best * 1e6 * threads / std::max(samples, 1.0),
+          std::printf("%5d %4s %-17s %3d %9.2f %9.2f %12.0f %10.1f %9.2f %8.1f %08x\n", n,
+                      mode_name, acc.name, threads, best, total / frames, samples,
+                      samples / (best * 1e3), best * 1e6 * threads / std::max(samples, 1.0),
                       100.0 * static_cast<double>(stats.rays_cast) /
-                          static_cast<double>(std::max<std::uint64_t>(stats.pixels, 1)));
+                          static_cast<double>(std::max<std::uint64_t>(stats.pixels, 1)),
+                      digest);
           std::fflush(stdout);
         }
       }

@@ -58,14 +58,28 @@ class StepTable {
   StepTable(const TransferFunction& tf, float step_world, float unit_distance, int entries = 4096);
 
   glm::vec4 lookup(float value) const {
+    const Entry e = entry(value);
+    const glm::vec4& a = table_[static_cast<std::size_t>(e.i)];
+    const glm::vec4& b = table_[static_cast<std::size_t>(e.i) + 1];
+    return a + e.f * (b - a);
+  }
+
+  // Where lookup(value) reads: entries i and i + 1 (the table holds a copy of its last entry
+  // past the end, so i + 1 is always there and interpolation from the last entry stays on it),
+  // weight f of entry i + 1. For callers that interpolate with their own vector code.
+  struct Entry {
+    int i;
+    float f;
+  };
+  Entry entry(float value) const {
     float x = (value - lo_) * scale_;
     x = x < 0.0f ? 0.0f : (x > last_ ? last_ : x);
     const int i = static_cast<int>(x);
-    const int j = i + 1 < static_cast<int>(table_.size()) ? i + 1 : i;
-    const float f = x - static_cast<float>(i);
-    return table_[static_cast<std::size_t>(i)] +
-           f * (table_[static_cast<std::size_t>(j)] - table_[static_cast<std::size_t>(i)]);
+    return {i, x - static_cast<float>(i)};
   }
+  // entries() + 1 premultiplied RGBA entries, 4 floats each.
+  const float* data() const { return &table_.front().r; }
+  int entries() const { return static_cast<int>(table_.size()) - 1; }
 
   // True when lookup(v) is exactly (0, 0, 0, 0) for every v in [lo, hi]: every table entry that
   // interpolation can touch there is zero. This, not TransferFunction::transparent_over, is what
@@ -74,7 +88,7 @@ class StepTable {
   bool transparent_over(float lo, float hi) const;
 
  private:
-  std::vector<glm::vec4> table_;
+  std::vector<glm::vec4> table_;     // entries + 1, the last one repeated
   std::vector<int> nonzero_before_;  // entries [0, i) that are not all zero
   float lo_ = 0.0f, scale_ = 1.0f, last_ = 0.0f;
 };

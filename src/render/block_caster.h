@@ -9,6 +9,10 @@
 
 #include <glm/glm.hpp>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "deltacast/camera.h"
 #include "deltacast/grid.h"
 #include "deltacast/image.h"
@@ -24,6 +28,9 @@ namespace deltacast::detail {
 // block so that sample positions agree bit for bit (sample_range.h).
 struct RaySetup : SampleRay {
   glm::vec3 inv_u_dir{0.0f};  // 1 / u_dir, for estimates only (never for sample positions)
+  // u_origin and u_dir again, padded to four lanes for vector code.
+  alignas(16) float origin4[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  alignas(16) float dir4[4] = {0.0f, 0.0f, 0.0f, 0.0f};
 };
 
 bool setup_ray(const Ray& ray, const GridInfo& grid, float dt, RaySetup* out);
@@ -35,41 +42,81 @@ class CellSampler {
  public:
   explicit CellSampler(const VoxelBlock& voxels);
 
+  // A position's cell (global index) and the fraction within it, per axis.
+  struct Cell {
+    int x, y, z;
+    float fx, fy, fz;
+  };
+
+  Cell locate(float ux, float uy, float uz) const {
+    // c >= 0, so truncation is floor.
+    const float cx = std::min(std::max(ux, 0.0f), hi_x_);
+    const float cy = std::min(std::max(uy, 0.0f), hi_y_);
+    const float cz = std::min(std::max(uz, 0.0f), hi_z_);
+    Cell c;
+    c.x = std::min(static_cast<int>(cx), cap_x_);
+    c.y = std::min(static_cast<int>(cy), cap_y_);
+    c.z = std::min(static_cast<int>(cz), cap_z_);
+    c.fx = cx - static_cast<float>(c.x);
+    c.fy = cy - static_cast<float>(c.y);
+    c.fz = cz - static_cast<float>(c.z);
+    return c;
+  }
+
+#if defined(__SSE2__)
+  // The same as locate(u.x, u.y, u.z) (lane 3 ignored), with the per-axis work done at once:
+  // max/min in the operand order that matches std::max/std::min for every input, and the cap
+  // applied to the truncated cell in float, where every value involved is an exact integer.
+  Cell locate(__m128 u) const {
+    const __m128 c = _mm_min_ps(hi4_, _mm_max_ps(_mm_setzero_ps(), u));
+    const __m128 i = _mm_min_ps(cap4_, _mm_cvtepi32_ps(_mm_cvttps_epi32(c)));
+    const __m128 f = _mm_sub_ps(c, i);
+    const __m128i n = _mm_cvttps_epi32(i);
+    Cell out;
+    out.x = _mm_cvtsi128_si32(n);
+    out.y = _mm_cvtsi128_si32(_mm_shuffle_epi32(n, 0x55));
+    out.z = _mm_cvtsi128_si32(_mm_shuffle_epi32(n, 0xaa));
+    out.fx = _mm_cvtss_f32(f);
+    out.fy = _mm_cvtss_f32(_mm_shuffle_ps(f, f, 0x55));
+    out.fz = _mm_cvtss_f32(_mm_movehl_ps(f, f));
+    return out;
+  }
+#endif
+
+  float read(const Cell& c) const {
+    const float* p = base_ + (offset0_ + c.x + c.y * sy_ + c.z * sz_);
+    const float c00 = p[0] + c.fx * (p[dx_] - p[0]);
+    const float c10 = p[dy_] + c.fx * (p[dy_ + dx_] - p[dy_]);
+    const float c01 = p[dz_] + c.fx * (p[dz_ + dx_] - p[dz_]);
+    const float c11 = p[dz_ + dy_] + c.fx * (p[dz_ + dy_ + dx_] - p[dz_ + dy_]);
+    const float c0 = c00 + c.fy * (c10 - c00);
+    const float c1 = c01 + c.fy * (c11 - c01);
+    return c0 + c.fz * (c1 - c0);
+  }
+
   glm::ivec3 cell(const glm::vec3& u, glm::vec3* frac) const {
-    glm::ivec3 i;
-    for (int a = 0; a < 3; ++a) {
-      const float c = std::min(std::max(u[a], 0.0f), hi_[a]);
-      // c >= 0, so truncation is floor.
-      i[a] = std::min(static_cast<int>(c), cap_[a]);
-      (*frac)[a] = c - static_cast<float>(i[a]);
-    }
-    return i;
+    const Cell c = locate(u.x, u.y, u.z);
+    *frac = {c.fx, c.fy, c.fz};
+    return {c.x, c.y, c.z};
   }
 
   float at(const glm::ivec3& cell, const glm::vec3& f) const {
-    const glm::ivec3 l = cell - lo_;
-    const float* p = base_ + l.x + l.y * sy_ + l.z * sz_;
-    const float c00 = p[0] + f.x * (p[dx_] - p[0]);
-    const float c10 = p[dy_] + f.x * (p[dy_ + dx_] - p[dy_]);
-    const float c01 = p[dz_] + f.x * (p[dz_ + dx_] - p[dz_]);
-    const float c11 = p[dz_ + dy_] + f.x * (p[dz_ + dy_ + dx_] - p[dz_ + dy_]);
-    const float c0 = c00 + f.y * (c10 - c00);
-    const float c1 = c01 + f.y * (c11 - c01);
-    return c0 + f.z * (c1 - c0);
+    return read({cell.x, cell.y, cell.z, f.x, f.y, f.z});
   }
 
   float sample(const glm::vec3& u) const {
-    glm::vec3 f;
-    const glm::ivec3 c = cell(u, &f);
-    return at(c, f);
+    return read(locate(u.x, u.y, u.z));
   }
 
  private:
   const float* base_ = nullptr;
-  glm::ivec3 lo_{0};
+  std::ptrdiff_t offset0_ = 0;  // minus the offset of the box's lo corner
   std::ptrdiff_t sy_ = 0, sz_ = 0, dx_ = 0, dy_ = 0, dz_ = 0;
-  glm::vec3 hi_{0.0f};
-  glm::ivec3 cap_{0};
+  float hi_x_ = 0.0f, hi_y_ = 0.0f, hi_z_ = 0.0f;
+  int cap_x_ = 0, cap_y_ = 0, cap_z_ = 0;
+#if defined(__SSE2__)
+  __m128 hi4_ = _mm_setzero_ps(), cap4_ = _mm_setzero_ps();
+#endif
 };
 
 class BlockCaster {
@@ -93,12 +140,29 @@ class BlockCaster {
     const float t = r.t0 + static_cast<float>(k) * dt_;
     return r.u_origin + t * r.u_dir;
   }
-  std::uint8_t brick_flag(const glm::ivec3& cell) const {
-    const glm::ivec3 b = (cell - lo_) >> MinMaxOctree::kBrickShift;
-    return skip_[static_cast<std::size_t>(b.x + counts_[0].x * (b.y + counts_[0].y * b.z))];
+  // Sample k's cell, the position computed exactly as SampleRay::position does.
+  CellSampler::Cell locate(const RaySetup& r, std::int64_t k) const {
+    const float t = r.t0 + static_cast<float>(k) * dt_;
+#if defined(__SSE2__)
+    return sampler_.locate(
+        _mm_add_ps(_mm_load_ps(r.origin4), _mm_mul_ps(_mm_set1_ps(t), _mm_load_ps(r.dir4))));
+#else
+    return sampler_.locate(r.u_origin.x + t * r.u_dir.x, r.u_origin.y + t * r.u_dir.y,
+                           r.u_origin.z + t * r.u_dir.z);
+#endif
   }
+  std::size_t brick_index(const CellSampler::Cell& c) const {
+    const int bx = (c.x - lo_.x) >> MinMaxOctree::kBrickShift;
+    const int by = (c.y - lo_.y) >> MinMaxOctree::kBrickShift;
+    const int bz = (c.z - lo_.z) >> MinMaxOctree::kBrickShift;
+    return static_cast<std::size_t>(bx + bricks_x_ * (by + bricks_y_ * bz));
+  }
+  std::uint8_t brick_flag(const CellSampler::Cell& c) const {
+    return skip_[brick_index(c)];
+  }
+  // Recomputes sample k's cell rather than taking it, so the inner loops keep theirs in registers.
   std::int64_t skip_end(const RaySetup& r, std::int64_t k, std::int64_t k_end,
-                        const glm::ivec3& cell, std::uint8_t flag) const;
+                        std::uint8_t flag) const;
   Rgba cast_dvr(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi, RenderStats& stats) const;
   Rgba cast_iso(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi, RenderStats& stats) const;
   glm::vec3 refine(const RaySetup& r, std::int64_t k, float a, float b) const;
@@ -115,8 +179,9 @@ class BlockCaster {
   std::vector<std::uint8_t> skip_;
   std::vector<glm::ivec3> counts_;
   std::vector<std::size_t> offsets_;
-  glm::ivec3 lo_{0};   // the octree's (and the block's) voxel box lo
-  glm::ivec3 cap_{0};  // the highest cell along each axis, max(dims - 2, 0)
+  int bricks_x_ = 0, bricks_y_ = 0;  // level-0 node counts
+  glm::ivec3 lo_{0};                 // the octree's (and the block's) voxel box lo
+  glm::ivec3 cap_{0};                // the highest cell along each axis, max(dims - 2, 0)
 };
 
 }  // namespace deltacast::detail

@@ -9,6 +9,10 @@
 #include <sstream>
 #include <thread>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "adaptive_sampling.h"
 #include "block_caster.h"
 #include "contribution_mask.h"
@@ -58,22 +62,37 @@ namespace detail {
 bool setup_ray(const Ray& ray, const GridInfo& grid, float dt, RaySetup* out) {
   if (!make_sample_ray(ray, grid, dt, out)) return false;
   out->inv_u_dir = 1.0f / out->u_dir;
+  for (int a = 0; a < 3; ++a) {
+    out->origin4[a] = out->u_origin[a];
+    out->dir4[a] = out->u_dir[a];
+  }
   return true;
 }
 
 CellSampler::CellSampler(const VoxelBlock& voxels) {
   const GridInfo& grid = voxels.grid();
   const glm::ivec3 size = voxels.box().size();
+  const glm::ivec3 lo = voxels.box().lo;
   base_ = voxels.values().data();
-  lo_ = voxels.box().lo;
   sy_ = size.x;
   sz_ = static_cast<std::ptrdiff_t>(size.x) * size.y;
+  offset0_ = -(lo.x + lo.y * sy_ + lo.z * sz_);
   const glm::ivec3 step = glm::min(grid.dims - 1, glm::ivec3(1));
   dx_ = step.x;
   dy_ = step.y * sy_;
   dz_ = step.z * sz_;
-  hi_ = glm::vec3(grid.dims - 1);
-  cap_ = glm::max(grid.dims - 2, glm::ivec3(0));
+  hi_x_ = static_cast<float>(grid.dims.x - 1);
+  hi_y_ = static_cast<float>(grid.dims.y - 1);
+  hi_z_ = static_cast<float>(grid.dims.z - 1);
+  const glm::ivec3 cap = glm::max(grid.dims - 2, glm::ivec3(0));
+  cap_x_ = cap.x;
+  cap_y_ = cap.y;
+  cap_z_ = cap.z;
+#if defined(__SSE2__)
+  hi4_ = _mm_setr_ps(hi_x_, hi_y_, hi_z_, 0.0f);
+  cap4_ = _mm_setr_ps(static_cast<float>(cap_x_), static_cast<float>(cap_y_),
+                      static_cast<float>(cap_z_), 0.0f);
+#endif
 }
 
 namespace {
@@ -111,6 +130,8 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
     counts_.push_back(octree_->node_counts(level));
     offsets_.push_back(octree_->node_offset(level, glm::ivec3(0)));
   }
+  bricks_x_ = counts_[0].x;
+  bricks_y_ = counts_[0].y;
   skip_.resize(octree_->node_total());
   const float iso = settings.iso.value;
   const bool dvr = settings.mode == RenderMode::Dvr;
@@ -130,41 +151,44 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
 // end is estimated from where the ray leaves the node and then checked against the computed
 // positions.
 std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64_t k_end,
-                                   const glm::ivec3& cell, std::uint8_t flag) const {
-  const glm::ivec3 rel = cell - lo_;
+                                   std::uint8_t flag) const {
+  const CellSampler::Cell cell = locate(r, k);
+  const int rx = cell.x - lo_.x, ry = cell.y - lo_.y, rz = cell.z - lo_.z;
   int level = 0;
-  while (level + 1 < static_cast<int>(counts_.size())) {
-    const glm::ivec3 n = rel >> (MinMaxOctree::kBrickShift + level + 1);
-    const glm::ivec3 c = counts_[static_cast<std::size_t>(level + 1)];
+  const int levels = static_cast<int>(counts_.size());
+  while (level + 1 < levels) {
+    const int sh = MinMaxOctree::kBrickShift + level + 1;
+    const glm::ivec3& c = counts_[static_cast<std::size_t>(level + 1)];
     if (skip_[offsets_[static_cast<std::size_t>(level + 1)] +
-              static_cast<std::size_t>(n.x + c.x * (n.y + c.y * n.z))] != flag) {
+              static_cast<std::size_t>((rx >> sh) + c.x * ((ry >> sh) + c.y * (rz >> sh)))] !=
+        flag) {
       break;
     }
     ++level;
   }
   const int shift = MinMaxOctree::kBrickShift + level;
-  const glm::ivec3 node = rel >> shift;
+  const int nx = rx >> shift, ny = ry >> shift, nz = rz >> shift;
   float t_exit = std::numeric_limits<float>::infinity();
-  for (int a = 0; a < 3; ++a) {
-    if (r.u_dir[a] > 0.0f) {
-      const int c_hi = lo_[a] + ((node[a] + 1) << shift);
-      if (c_hi <= cap_[a]) {
-        t_exit = std::min(t_exit, (static_cast<float>(c_hi) - r.u_origin[a]) * r.inv_u_dir[a]);
-      }
-    } else if (r.u_dir[a] < 0.0f) {
-      const int c_lo = lo_[a] + (node[a] << shift);
-      if (c_lo > 0) {
-        t_exit = std::min(t_exit, (static_cast<float>(c_lo) - r.u_origin[a]) * r.inv_u_dir[a]);
-      }
+  const auto exit_axis = [&](float d, float o, float inv, int lo, int node, int cap) {
+    if (d > 0.0f) {
+      const int c_hi = lo + ((node + 1) << shift);
+      if (c_hi <= cap) t_exit = std::min(t_exit, (static_cast<float>(c_hi) - o) * inv);
+    } else if (d < 0.0f) {
+      const int c_lo = lo + (node << shift);
+      if (c_lo > 0) t_exit = std::min(t_exit, (static_cast<float>(c_lo) - o) * inv);
     }
-  }
+  };
+  exit_axis(r.u_dir.x, r.u_origin.x, r.inv_u_dir.x, lo_.x, nx, cap_.x);
+  exit_axis(r.u_dir.y, r.u_origin.y, r.inv_u_dir.y, lo_.y, ny, cap_.y);
+  exit_axis(r.u_dir.z, r.u_origin.z, r.inv_u_dir.z, lo_.z, nz, cap_.z);
   const float x = (t_exit - r.t0) / dt_;
   // x >= 0 but for rounding, where truncation only errs high, which the check below corrects.
   std::int64_t m = x < static_cast<float>(k_end) ? static_cast<std::int64_t>(x) + 1 : k_end + 1;
   m = std::max(m, k + 1);
   const auto in_node = [&](std::int64_t j) {
-    glm::vec3 f;
-    return ((sampler_.cell(position(r, j), &f) - lo_) >> shift) == node;
+    const CellSampler::Cell c = locate(r, j);
+    return ((c.x - lo_.x) >> shift) == nx && ((c.y - lo_.y) >> shift) == ny &&
+           ((c.z - lo_.z) >> shift) == nz;
   };
   if (m - 1 > k && !in_node(m - 1)) {
     // The estimate overshot by rounding: find the run's last sample, k <= last < m - 1.
@@ -196,30 +220,68 @@ namespace {
 }
 }  // namespace
 
+namespace {
+
+// Front-to-back accumulation of premultiplied RGBA: acc += (1 - acc.a) * s, per channel in float,
+// the same operations whether done four channels at once or one by one.
+#if defined(__SSE2__)
+class Accumulator {
+ public:
+  void add_lookup(const StepTable& table, float value) {
+    const StepTable::Entry e = table.entry(value);
+    const float* p = table.data() + 4 * static_cast<std::ptrdiff_t>(e.i);
+    const __m128 a = _mm_loadu_ps(p), b = _mm_loadu_ps(p + 4);
+    const __m128 s = _mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(e.f), _mm_sub_ps(b, a)));
+    const __m128 w = _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(acc_, acc_, 0xff));
+    acc_ = _mm_add_ps(acc_, _mm_mul_ps(w, s));
+  }
+  float alpha() const { return _mm_cvtss_f32(_mm_shuffle_ps(acc_, acc_, 0xff)); }
+  Rgba rgba() const {
+    alignas(16) float v[4];
+    _mm_store_ps(v, acc_);
+    return {v[0], v[1], v[2], v[3]};
+  }
+
+ private:
+  __m128 acc_ = _mm_setzero_ps();
+};
+#else
+class Accumulator {
+ public:
+  void add_lookup(const StepTable& table, float value) {
+    acc_ += (1.0f - acc_.a) * table.lookup(value);
+  }
+  float alpha() const { return acc_.a; }
+  Rgba rgba() const { return {acc_.r, acc_.g, acc_.b, acc_.a}; }
+
+ private:
+  glm::vec4 acc_{0.0f};
+};
+#endif
+
+}  // namespace
+
 Rgba BlockCaster::cast_dvr(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                            RenderStats& stats) const {
-  glm::vec4 acc(0.0f);
+  Accumulator acc;
   std::uint64_t taken = 0;
   const float art = settings_.art_threshold;
   for (std::int64_t k = k_lo; k <= k_hi;) {
-    const glm::vec3 u = position(r, k);
-    assert(inside(u, box_lo_, box_hi_));
-    glm::vec3 f;
-    const glm::ivec3 c = sampler_.cell(u, &f);
+    assert(inside(position(r, k), box_lo_, box_hi_));
+    const CellSampler::Cell c = locate(r, k);
     if (skipping_) {
       if (const std::uint8_t flag = brick_flag(c); flag != 0) {
-        k = skip_end(r, k, k_hi, c, flag);
+        k = skip_end(r, k, k_hi, flag);
         continue;
       }
     }
     ++taken;
-    const glm::vec4 s = table_.lookup(sampler_.at(c, f));
-    acc += (1.0f - acc.a) * s;
-    if (acc.a >= art) break;
+    acc.add_lookup(table_, sampler_.read(c));
+    if (acc.alpha() >= art) break;
     ++k;
   }
   stats.samples += taken;
-  return {acc.r, acc.g, acc.b, acc.a};
+  return acc.rgba();
 }
 
 // A crossing lies between samples k-1 and k when they fall on different sides of the isovalue.
@@ -236,14 +298,12 @@ Rgba BlockCaster::cast_iso(const RaySetup& r, std::int64_t k_lo, std::int64_t k_
   bool prev_below = false;
   float prev = 0.0f;
   for (std::int64_t k = k_lo; k <= k_hi;) {
-    const glm::vec3 u = position(r, k);
-    assert(inside(u, box_lo_, box_hi_));
-    glm::vec3 f;
-    const glm::ivec3 c = sampler_.cell(u, &f);
+    assert(inside(position(r, k), box_lo_, box_hi_));
+    const CellSampler::Cell c = locate(r, k);
     if (skipping_ && have_prev) {
       const std::uint8_t flag = brick_flag(c);
       if (flag != 0 && (flag == kSkipBelow) == prev_below) {
-        k = skip_end(r, k, k_hi, c, flag);
+        k = skip_end(r, k, k_hi, flag);
         prev_value = false;
         continue;
       }
@@ -253,7 +313,7 @@ Rgba BlockCaster::cast_iso(const RaySetup& r, std::int64_t k_lo, std::int64_t k_
       prev_below = prev < iso.value;
       have_prev = prev_value = true;
     }
-    const float v = sampler_.at(c, f);
+    const float v = sampler_.read(c);
     const bool below = v < iso.value;
     ++taken;
     if (have_prev && prev_below != below) {

@@ -148,6 +148,9 @@ StepTable::StepTable(const TransferFunction& tf, float step_world, float unit_di
   for (std::size_t i = 0; i < table_.size(); ++i) {
     nonzero_before_[i + 1] = nonzero_before_[i] + (table_[i] != glm::vec4(0.0f) ? 1 : 0);
   }
+  // Interpolating at the last entry reads it twice with weight 0 on the second, as before the
+  // copy existed, so results are unchanged.
+  table_.push_back(table_.back());
 }
 
 bool StepTable::transparent_over(float lo, float hi) const {
@@ -158,7 +161,7 @@ bool StepTable::transparent_over(float lo, float hi) const {
     const float x = (v - lo_) * scale_;
     return x < 0.0f ? 0.0f : (x > last_ ? last_ : x);
   };
-  const int last = static_cast<int>(table_.size()) - 1;
+  const int last = entries() - 1;
   const int i = static_cast<int>(position(lo));
   const int j = std::min(static_cast<int>(position(hi)) + 1, last);
   return nonzero_before_[static_cast<std::size_t>(j) + 1] ==
