@@ -6,7 +6,8 @@
 #   scripts/bench_render.sh [BUILD_DIR] [render_bench --table options...]
 #   e.g. scripts/bench_render.sh build --sizes 128,192 --frames 10
 #
-# Builds render_bench in BUILD_DIR (default: build) if needed. Wall-clock numbers: run it on an
+# Whole frames of the real program (render + redistribution + composite + gather at 1..8 ranks)
+# are timed by scripts/bench_frames.py. Builds render_bench in BUILD_DIR (default: build) if needed. Wall-clock numbers: run it on an
 # otherwise idle machine, since other processes on the same cores inflate them.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
