@@ -6,9 +6,13 @@
 // ranks, so a failure anywhere fails the test on every rank.
 #include <mpi.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -96,7 +100,8 @@ int run_scene(Communicator& comm, const Scene& scene) {
       camera.bounding_rect(owned_world_box(pipeline.scene().grid, pipeline.scene().owned));
   const std::vector<int> owner =
       assign_regions(pipeline.regions(), comm.size(), options.assignment, options.seed);
-  const std::uint64_t expected = expected_bytes(rect, pipeline.regions(), owner, comm.rank(), options.wire_format);
+  const std::uint64_t expected =
+      expected_bytes(rect, pipeline.regions(), owner, comm.rank(), options.wire_format);
   if (result.record.bytes_sent != expected) {
     std::fprintf(stderr, "[%s] rank %d reported %llu bytes sent, counted %llu\n",
                  scene.name.c_str(), comm.rank(),
@@ -209,8 +214,17 @@ int main(int argc, char** argv) {
     scenes.push_back({"iso translucent surfaces with termination at 0.9",
                       with({"--surface-opacity", "0.6", "--art", "0.9"}), 0.1f + 1e-5f});
     // File volumes: written by the root, read per block by every rank.
-    const std::string stem = "partition_volume_" + std::to_string(comm->size());
-    if (comm->rank() == kRoot) write_test_volumes(stem);
+    // File volumes: the root writes them into a fresh temporary folder and tells the others where.
+    std::string folder(256, '\0');
+    if (comm->rank() == kRoot) {
+      std::string pattern = (std::filesystem::temp_directory_path() / "deltacast_XXXXXX").string();
+      if (::mkdtemp(pattern.data()) == nullptr) pattern.clear();
+      std::copy(pattern.begin(), pattern.end(), folder.begin());
+    }
+    comm->broadcast(std::as_writable_bytes(std::span<char>(folder.data(), folder.size())), kRoot);
+    folder.resize(folder.find('\0'));
+    const std::string stem = folder + "/volume";
+    if (comm->rank() == kRoot && !folder.empty()) write_test_volumes(stem);
     comm->barrier();
     for (const char* mode : {"iso", "dvr"}) {
       const std::string m = mode;
