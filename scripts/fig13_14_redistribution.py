@@ -77,7 +77,7 @@ def main() -> int:
             print(f"image {size}^2, {n} ranks: {rows[-1]['bytes_measured'] / 1e6:.3f} MB, "
                   f"routed {rows[-1]['time_routed_ms']:.2f} ms", file=sys.stderr)
 
-    stem = args.out / "fig13_14_redistribution"
+    stem = args.out / ("fig13_14_redistribution" + ("" if args.wire == "float32" else f"_{args.wire}"))
     with open(f"{stem}.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
