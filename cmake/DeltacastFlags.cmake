@@ -7,7 +7,21 @@ target_compile_options(deltacast_warnings INTERFACE
   $<$<BOOL:${DELTACAST_WERROR}>:-Werror>)
 add_library(deltacast::warnings ALIAS deltacast_warnings)
 
+# DELTACAST_FUZZ: clang's coverage instrumentation for libFuzzer on every deltacast target (the
+# fuzz executables in tests/fuzz link -fsanitize=fuzzer), always with the sanitizers below.
+option(DELTACAST_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; implies DELTACAST_SANITIZE)" OFF)
+if(DELTACAST_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DELTACAST_FUZZ needs clang (libFuzzer): configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++, not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(DELTACAST_SANITIZE ON CACHE BOOL "Build with address and undefined-behaviour sanitizers" FORCE)
+endif()
+
 add_library(deltacast_sanitize INTERFACE)
+if(DELTACAST_FUZZ)
+  target_compile_options(deltacast_sanitize INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 if(DELTACAST_SANITIZE)
   target_compile_options(deltacast_sanitize INTERFACE -fsanitize=address,undefined
                                                       -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

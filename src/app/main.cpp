@@ -3,14 +3,17 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "deltacast/check.h"
+#include "deltacast/fault_communicator.h"
 #include "deltacast/frame_loop.h"
 #include "deltacast/image_io.h"
 #include "deltacast/mpi_communicator.h"
@@ -101,7 +104,12 @@ int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   int code = 0;
   try {
-    auto comm = deltacast::make_mpi_communicator();
+    std::unique_ptr<deltacast::Communicator> comm = deltacast::make_mpi_communicator();
+    // Test hook (tests/fault): one rank dies mid-run the way a crashed node would.
+    if (const auto plan = deltacast::parse_fault_plan(std::getenv("DELTACAST_FAULT_RANK"),
+                                                      std::getenv("DELTACAST_FAULT_AFTER"))) {
+      comm = deltacast::make_fault_injecting_communicator(std::move(comm), *plan);
+    }
     deltacast::Options options;
     code = prepare(*comm, argc, argv, &options);
     if (code < 0) {

@@ -9,7 +9,8 @@ add_library(deltacast_composite
   wire_format.cpp
   exchange.cpp
   compositing.cpp
-  gather.cpp)
+  gather.cpp
+  fault_communicator.cpp)
 add_library(deltacast::composite ALIAS deltacast_composite)
 target_include_directories(deltacast_composite PUBLIC ${PROJECT_SOURCE_DIR}/include)
 # MPI is an implementation detail: only mpi_communicator.cpp includes mpi.h.
