@@ -327,6 +327,9 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
   std::vector<FrameReport> reports;
   if (root && !options.quiet) {
     print_run_header(out, options, pipeline.scene().blocks, mesh, measured, ranks);
+    if (!options.redistribution_only) {
+      print_data_line(out, options, pipeline.data_range(), pipeline.render_settings());
+    }
   }
   if (progress) out << progress_line(0, options.frames, 0.0) << std::flush;
   for (int frame = 0; frame < options.frames; ++frame) {

@@ -47,6 +47,20 @@ void print_run_header(std::ostream& out, const Options& o, const BlockGrid& bloc
       << (measured ? "measured wall clock" : "routed mesh prediction") << "\n";
 }
 
+void print_data_line(std::ostream& out, const Options& o, const ValueRange& data_range,
+                     const RenderSettings& render) {
+  out << "  data: " << o.volume_description;
+  if (!data_range.empty()) {
+    out << ", values " << data_range.min << " to " << data_range.max;
+  }
+  if (render.mode == RenderMode::Iso) {
+    out << "; iso " << render.iso.value << "\n";
+  } else {
+    out << "; transfer function " << (o.tf_path.empty() ? "built-in" : o.tf_path) << " over "
+        << render.tf.points().front().value << " to " << render.tf.points().back().value << "\n";
+  }
+}
+
 void print_frame_row(std::ostream& out, const FrameReport& f, bool with_header) {
   if (with_header) {
     out << "frame  render  redist  compos  gather |  MB sent   msgs  busiest KB | Delta: eq-ms "
