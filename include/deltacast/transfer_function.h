@@ -77,6 +77,11 @@ class StepTable {
     const int i = static_cast<int>(x);
     return {i, x - static_cast<float>(i)};
   }
+  // entry(value) is x = clamp((value - index_lo()) * index_scale(), 0, index_last()), i = int(x),
+  // f = x - i: the constants for callers that find entries with their own vector code.
+  float index_lo() const { return lo_; }
+  float index_scale() const { return scale_; }
+  float index_last() const { return last_; }
   // entries() + 1 premultiplied RGBA entries, 4 floats each.
   const float* data() const { return &table_.front().r; }
   int entries() const { return static_cast<int>(table_.size()) - 1; }

@@ -83,6 +83,50 @@ class CellSampler {
   }
 #endif
 
+#if defined(__SSE2__)
+  // The same cell as locate(u), kept in vector registers for the inner loops: the cell's global
+  // index in lanes 0-2 of `cell` (lane 3 zero) and the fraction in lanes 0-2 of `frac`.
+  void locate_lanes(__m128 u, __m128i* cell, __m128* frac) const {
+    const __m128 c = _mm_min_ps(hi4_, _mm_max_ps(_mm_setzero_ps(), u));
+    const __m128 i = _mm_min_ps(cap4_, _mm_cvtepi32_ps(_mm_cvttps_epi32(c)));
+    *frac = _mm_sub_ps(c, i);
+    *cell = _mm_cvttps_epi32(i);
+  }
+
+  // True when a cell's two x corners are adjacent floats (dims.x >= 2), what read_lanes needs.
+  bool pairs() const {
+    return dx_ == 1;
+  }
+
+  // read() of the cell from locate_lanes, in lane 0, bit for bit: the four x interpolations in
+  // one register, then the two y ones, then z, each lane doing read()'s operations in its order.
+  // Requires pairs().
+  __m128 read_lanes(__m128i cell, __m128 frac) const {
+    const std::ptrdiff_t x = _mm_cvtsi128_si32(cell);
+    const std::ptrdiff_t y = _mm_cvtsi128_si32(_mm_shuffle_epi32(cell, 0x55));
+    const std::ptrdiff_t z = _mm_cvtsi128_si32(_mm_shuffle_epi32(cell, 0xaa));
+    const float* p = base_ + (offset0_ + x + y * sy_ + z * sz_);
+    // Corner pairs (x, x + 1) of the rows (y, z), (y + 1, z), (y, z + 1), (y + 1, z + 1).
+    const __m128 r0 =
+        _mm_loadh_pi(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))),
+                     reinterpret_cast<const __m64*>(p + dy_));
+    const __m128 r1 =
+        _mm_loadh_pi(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + dz_))),
+                     reinterpret_cast<const __m64*>(p + dz_ + dy_));
+    const __m128 lo = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c10 c01 c11 at x
+    const __m128 hi = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(3, 1, 3, 1));  // and at x + 1
+    const __m128 fx = _mm_shuffle_ps(frac, frac, 0x00);
+    const __m128 cx = _mm_add_ps(lo, _mm_mul_ps(fx, _mm_sub_ps(hi, lo)));
+    const __m128 y0 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c01
+    const __m128 y1 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(3, 1, 3, 1));  // c10 c11
+    const __m128 fy = _mm_shuffle_ps(frac, frac, 0x55);
+    const __m128 cy = _mm_add_ps(y0, _mm_mul_ps(fy, _mm_sub_ps(y1, y0)));  // c0 c1
+    const __m128 c1 = _mm_shuffle_ps(cy, cy, 0x55);
+    const __m128 fz = _mm_shuffle_ps(frac, frac, 0xaa);
+    return _mm_add_ss(cy, _mm_mul_ss(fz, _mm_sub_ss(c1, cy)));
+  }
+#endif
+
   float read(const Cell& c) const {
     const float* p = base_ + (offset0_ + c.x + c.y * sy_ + c.z * sz_);
     const float c00 = p[0] + c.fx * (p[dx_] - p[0]);
@@ -160,6 +204,28 @@ class BlockCaster {
   std::uint8_t brick_flag(const CellSampler::Cell& c) const {
     return skip_[brick_index(c)];
   }
+#if defined(__SSE2__)
+  // The brick (level-0 node, per axis in lanes 0-2) of a cell from CellSampler::locate_lanes.
+  __m128i brick_lanes(__m128i cell) const {
+    return _mm_srai_epi32(_mm_sub_epi32(cell, lo4_), MinMaxOctree::kBrickShift);
+  }
+  std::uint8_t brick_flag(__m128i brick) const {
+    const int bx = _mm_cvtsi128_si32(brick);
+    const int by = _mm_cvtsi128_si32(_mm_shuffle_epi32(brick, 0x55));
+    const int bz = _mm_cvtsi128_si32(_mm_shuffle_epi32(brick, 0xaa));
+    return skip_[static_cast<std::size_t>(bx + bricks_x_ * (by + bricks_y_ * bz))];
+  }
+  // The same loops as cast_dvr and cast_iso, in vector registers, with the brick's skip flag
+  // looked up only when a sample enters another brick. Require sampler_.pairs().
+  Rgba cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
+                      RenderStats& stats) const;
+  Rgba cast_iso_lanes(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
+                      RenderStats& stats) const;
+#endif
+  // Adds the surface crossed between samples k-1 (value prev, read when prev_known, else read
+  // here) and k (value v) to acc; true when that ends the ray (adaptive termination).
+  bool add_crossing(const RaySetup& r, std::int64_t k, bool prev_known, float prev, float v,
+                    glm::vec4* acc) const;
   // Recomputes sample k's cell rather than taking it, so the inner loops keep theirs in registers.
   std::int64_t skip_end(const RaySetup& r, std::int64_t k, std::int64_t k_end,
                         std::uint8_t flag) const;
@@ -182,6 +248,9 @@ class BlockCaster {
   int bricks_x_ = 0, bricks_y_ = 0;  // level-0 node counts
   glm::ivec3 lo_{0};                 // the octree's (and the block's) voxel box lo
   glm::ivec3 cap_{0};                // the highest cell along each axis, max(dims - 2, 0)
+#if defined(__SSE2__)
+  __m128i lo4_ = _mm_setzero_si128();  // lo_, lane 3 zero
+#endif
 };
 
 }  // namespace deltacast::detail

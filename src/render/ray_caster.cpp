@@ -125,6 +125,9 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
   DELTACAST_CHECK(octree_->box() == voxels.box());
   skipping_ = settings.octree;
   lo_ = octree_->box().lo;
+#if defined(__SSE2__)
+  lo4_ = _mm_setr_epi32(lo_.x, lo_.y, lo_.z, 0);
+#endif
   cap_ = glm::max(voxels.grid().dims - 2, glm::ivec3(0));
   for (int level = 0; level < octree_->levels(); ++level) {
     counts_.push_back(octree_->node_counts(level));
@@ -210,6 +213,12 @@ Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats) const {
   if (run.empty()) return {};
   const std::int64_t k_lo = run.begin, k_hi = run.end - 1;
   ++stats.rays;
+#if defined(__SSE2__)
+  if (sampler_.pairs()) {
+    return settings_.mode == RenderMode::Dvr ? cast_dvr_lanes(r, k_lo, k_hi, stats)
+                                             : cast_iso_lanes(r, k_lo, k_hi, stats);
+  }
+#endif
   return settings_.mode == RenderMode::Dvr ? cast_dvr(r, k_lo, k_hi, stats)
                                            : cast_iso(r, k_lo, k_hi, stats);
 }
@@ -316,14 +325,7 @@ Rgba BlockCaster::cast_iso(const RaySetup& r, std::int64_t k_lo, std::int64_t k_
     const float v = sampler_.read(c);
     const bool below = v < iso.value;
     ++taken;
-    if (have_prev && prev_below != below) {
-      if (!prev_value) prev = sampler_.sample(position(r, k - 1));
-      const glm::vec3 hit = refine(r, k, prev, v);
-      const glm::vec3 colour = shade_iso(voxels_.gradient_index(hit), r.dir, iso);
-      const float a = iso.opacity;
-      acc += (1.0f - acc.a) * glm::vec4(colour * a, a);
-      if (acc.a >= settings_.art_threshold) break;
-    }
+    if (have_prev && prev_below != below && add_crossing(r, k, prev_value, prev, v, &acc)) break;
     prev = v;
     prev_below = below;
     have_prev = prev_value = true;
@@ -332,6 +334,152 @@ Rgba BlockCaster::cast_iso(const RaySetup& r, std::int64_t k_lo, std::int64_t k_
   stats.samples += taken;
   return {acc.r, acc.g, acc.b, acc.a};
 }
+
+bool BlockCaster::add_crossing(const RaySetup& r, std::int64_t k, bool prev_known, float prev,
+                               float v, glm::vec4* acc) const {
+  const IsoSettings& iso = settings_.iso;
+  if (!prev_known) prev = sampler_.sample(position(r, k - 1));
+  const glm::vec3 hit = refine(r, k, prev, v);
+  const glm::vec3 colour = shade_iso(voxels_.gradient_index(hit), r.dir, iso);
+  const float a = iso.opacity;
+  *acc += (1.0f - acc->a) * glm::vec4(colour * a, a);
+  return acc->a >= settings_.art_threshold;
+}
+
+#if defined(__SSE2__)
+Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
+                                 RenderStats& stats) const {
+  const __m128 o = _mm_load_ps(r.origin4), d = _mm_load_ps(r.dir4);
+  const float t0 = r.t0, dt = dt_;
+  // position(r, k), the same operations as SampleRay::position.
+  const auto at = [&](std::int64_t k) {
+    return _mm_add_ps(o, _mm_mul_ps(_mm_set1_ps(t0 + static_cast<float>(k) * dt), d));
+  };
+  const float* table = table_.data();
+  const __m128 t_lo = _mm_set_ss(table_.index_lo()), t_scale = _mm_set_ss(table_.index_scale());
+  const __m128 t_last = _mm_set_ss(table_.index_last()), one = _mm_set1_ps(1.0f);
+  const float art = settings_.art_threshold;
+  const bool skipping = skipping_;
+  __m128 acc = _mm_setzero_ps();
+  std::uint64_t taken = 0;
+  std::int64_t k = k_lo;
+  __m128i cell;
+  __m128 frac;
+  sampler_.locate_lanes(at(k), &cell, &frac);
+  bool done = false;
+  while (!done) {
+    assert(inside(position(r, k), box_lo_, box_hi_));
+    __m128i brick = _mm_setzero_si128();
+    if (skipping) {
+      brick = brick_lanes(cell);
+      if (const std::uint8_t flag = brick_flag(brick); flag != 0) {
+        k = skip_end(r, k, k_hi, flag);
+        if (k > k_hi) break;
+        sampler_.locate_lanes(at(k), &cell, &frac);
+        continue;
+      }
+    }
+    // The samples up to the next brick: their flag is this one's.
+    for (;;) {
+      ++taken;
+      // Accumulator::add_lookup(table_, read(cell)), operation for operation.
+      const __m128 v = sampler_.read_lanes(cell, frac);
+      __m128 x = _mm_mul_ss(_mm_sub_ss(v, t_lo), t_scale);
+      x = _mm_min_ss(t_last, _mm_max_ss(_mm_setzero_ps(), x));  // StepTable::entry's clamp
+      const __m128i xi = _mm_cvttps_epi32(x);
+      const __m128 f = _mm_sub_ss(x, _mm_cvtepi32_ps(xi));
+      const float* e = table + 4 * static_cast<std::ptrdiff_t>(_mm_cvtsi128_si32(xi));
+      const __m128 a = _mm_loadu_ps(e), b = _mm_loadu_ps(e + 4);
+      const __m128 s = _mm_add_ps(a, _mm_mul_ps(_mm_shuffle_ps(f, f, 0x00), _mm_sub_ps(b, a)));
+      acc = _mm_add_ps(acc, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(acc, acc, 0xff)), s));
+      if (_mm_cvtss_f32(_mm_shuffle_ps(acc, acc, 0xff)) >= art || ++k > k_hi) {
+        done = true;
+        break;
+      }
+      sampler_.locate_lanes(at(k), &cell, &frac);
+      if (skipping &&
+          _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(brick_lanes(cell), brick))) != 0xf) {
+        break;
+      }
+    }
+  }
+  stats.samples += taken;
+  alignas(16) float rgba[4];
+  _mm_store_ps(rgba, acc);
+  return {rgba[0], rgba[1], rgba[2], rgba[3]};
+}
+
+Rgba BlockCaster::cast_iso_lanes(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
+                                 RenderStats& stats) const {
+  const __m128 o = _mm_load_ps(r.origin4), d = _mm_load_ps(r.dir4);
+  const float t0 = r.t0, dt = dt_;
+  const auto at = [&](std::int64_t k) {
+    return _mm_add_ps(o, _mm_mul_ps(_mm_set1_ps(t0 + static_cast<float>(k) * dt), d));
+  };
+  const float iso = settings_.iso.value;
+  const bool skipping = skipping_;
+  glm::vec4 acc(0.0f);
+  std::uint64_t taken = 0;
+  bool have_prev = false;   // the side of sample k-1 is known
+  bool prev_value = false;  // and so is its value, in prev
+  bool prev_below = false;
+  float prev = 0.0f;
+  std::int64_t k = k_lo;
+  __m128i cell;
+  __m128 frac;
+  sampler_.locate_lanes(at(k), &cell, &frac);
+  bool done = false;
+  while (!done) {
+    assert(inside(position(r, k), box_lo_, box_hi_));
+    __m128i brick = _mm_setzero_si128();
+    std::uint8_t flag = 0;
+    if (skipping) {
+      brick = brick_lanes(cell);
+      flag = brick_flag(brick);
+      if (have_prev && flag != 0 && (flag == kSkipBelow) == prev_below) {
+        k = skip_end(r, k, k_hi, flag);
+        prev_value = false;
+        if (k > k_hi) break;
+        sampler_.locate_lanes(at(k), &cell, &frac);
+        continue;
+      }
+    }
+    if (!have_prev && k > 0) {
+      prev = sampler_.sample(position(r, k - 1));
+      prev_below = prev < iso;
+      have_prev = prev_value = true;
+    }
+    // The samples up to the next brick, or up to the next change of side: in a brick all on one
+    // side (flag != 0) the first sample sets that side and the rest can be skipped, so only
+    // bricks with flag 0 are read on.
+    for (;;) {
+      const float v = _mm_cvtss_f32(sampler_.read_lanes(cell, frac));
+      const bool below = v < iso;
+      ++taken;
+      const bool crossed = have_prev && prev_below != below;
+      if (crossed && add_crossing(r, k, prev_value, prev, v, &acc)) {
+        done = true;
+        break;
+      }
+      prev = v;
+      prev_below = below;
+      have_prev = prev_value = true;
+      if (++k > k_hi) {
+        done = true;
+        break;
+      }
+      sampler_.locate_lanes(at(k), &cell, &frac);
+      if (skipping &&
+          (crossed || flag != 0 ||
+           _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(brick_lanes(cell), brick))) != 0xf)) {
+        break;
+      }
+    }
+  }
+  stats.samples += taken;
+  return {acc.r, acc.g, acc.b, acc.a};
+}
+#endif
 
 // The crossing between samples k-1 (value a) and k (value b): a linear estimate improved by one
 // step of regula falsi on the interpolated field.

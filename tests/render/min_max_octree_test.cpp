@@ -57,6 +57,18 @@ TEST(MinMaxOctree, RangesBoundEveryInterpolatedValue) {
       const glm::ivec3 cell = sampler.cell(u, &f);
       const float v = sampler.at(cell, f);
       EXPECT_EQ(v, voxels.sample_index(u));  // the fast path reads exactly what VoxelBlock does
+#if defined(__SSE2__)
+      {
+        __m128i lane_cell;
+        __m128 lane_frac;
+        sampler.locate_lanes(_mm_setr_ps(u.x, u.y, u.z, 0.0f), &lane_cell, &lane_frac);
+        alignas(16) int c4[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(c4), lane_cell);
+        ASSERT_EQ(glm::ivec3(c4[0], c4[1], c4[2]), cell);
+        ASSERT_TRUE(sampler.pairs());
+        EXPECT_EQ(_mm_cvtss_f32(sampler.read_lanes(lane_cell, lane_frac)), v);
+      }
+#endif
       for (int level = 0; level < octree.levels(); ++level) {
         const glm::ivec3 node = (cell - box.lo) >> (MinMaxOctree::kBrickShift + level);
         ASSERT_TRUE(glm::all(glm::lessThan(node, octree.node_counts(level))));
