@@ -243,6 +243,7 @@ class BlockCaster {
   const MinMaxOctree* octree_ = nullptr;
   bool skipping_ = false;
   std::vector<std::uint8_t> skip_;
+  std::vector<std::uint8_t> skip_level_;  // per brick (level-0 order), see the constructor
   std::vector<glm::ivec3> counts_;
   std::vector<std::size_t> offsets_;
   int bricks_x_ = 0, bricks_y_ = 0;  // level-0 node counts

@@ -146,63 +146,87 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
       skip_[i] = r.max < iso ? kSkipBelow : (r.min >= iso ? kSkipAbove : 0);
     }
   }
+  // Per brick, the coarsest level up to which every node holding it has the brick's flag: the
+  // node that a skip starting in the brick jumps over.
+  skip_level_.resize(static_cast<std::size_t>(counts_[0].x) *
+                     static_cast<std::size_t>(counts_[0].y) *
+                     static_cast<std::size_t>(counts_[0].z));
+  const int levels = octree_->levels();
+  for (int bz = 0; bz < counts_[0].z; ++bz) {
+    for (int by = 0; by < counts_[0].y; ++by) {
+      for (int bx = 0; bx < counts_[0].x; ++bx) {
+        const glm::ivec3 b(bx, by, bz);
+        const std::size_t i = octree_->node_offset(0, b);
+        int level = 0;
+        while (level + 1 < levels &&
+               skip_[octree_->node_offset(level + 1, b >> (level + 1))] == skip_[i]) {
+          ++level;
+        }
+        skip_level_[i] = static_cast<std::uint8_t>(level);
+      }
+    }
+  }
 }
 
-// Samples k .. m-1 all lie in the coarsest node with skip flag `flag` holding `cell` (sample k's
-// cell): the cell index of a computed sample position is monotone in k along each axis (every
-// operation from k to the cell is monotone), so the samples of one node form a run of k. The run's
-// end is estimated from where the ray leaves the node and then checked against the computed
-// positions.
+// The first sample from k on whose brick's flag is not `flag` (k_end + 1 if none), where sample k's
+// brick has that flag: the callers skip exactly such samples, since a flag other than 0 says the
+// same (transparent, or all on the previous sample's side of the isovalue) everywhere.
+//
+// Each step jumps over the coarsest node with the flag that holds sample k's cell (skip_level_):
+// the cell index of a computed sample position is monotone in k along each axis (every operation
+// from k to the cell is monotone), so the samples of one node form a run of k. The run's end is
+// estimated from where the ray leaves the node and then checked against the computed positions;
+// an estimate that falls short only costs another step.
 std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64_t k_end,
                                    std::uint8_t flag) const {
-  const CellSampler::Cell cell = locate(r, k);
-  const int rx = cell.x - lo_.x, ry = cell.y - lo_.y, rz = cell.z - lo_.z;
-  int level = 0;
-  const int levels = static_cast<int>(counts_.size());
-  while (level + 1 < levels) {
-    const int sh = MinMaxOctree::kBrickShift + level + 1;
-    const glm::ivec3& c = counts_[static_cast<std::size_t>(level + 1)];
-    if (skip_[offsets_[static_cast<std::size_t>(level + 1)] +
-              static_cast<std::size_t>((rx >> sh) + c.x * ((ry >> sh) + c.y * (rz >> sh)))] !=
-        flag) {
-      break;
+  CellSampler::Cell cell = locate(r, k);
+  assert(brick_flag(cell) == flag);
+  for (;;) {
+    const int shift = MinMaxOctree::kBrickShift + skip_level_[brick_index(cell)];
+    const int nx = (cell.x - lo_.x) >> shift, ny = (cell.y - lo_.y) >> shift,
+              nz = (cell.z - lo_.z) >> shift;
+    float t_exit = std::numeric_limits<float>::infinity();
+    const auto exit_axis = [&](float d, float o, float inv, int lo, int node, int cap) {
+      if (d > 0.0f) {
+        const int c_hi = lo + ((node + 1) << shift);
+        if (c_hi <= cap) t_exit = std::min(t_exit, (static_cast<float>(c_hi) - o) * inv);
+      } else if (d < 0.0f) {
+        const int c_lo = lo + (node << shift);
+        if (c_lo > 0) t_exit = std::min(t_exit, (static_cast<float>(c_lo) - o) * inv);
+      }
+    };
+    exit_axis(r.u_dir.x, r.u_origin.x, r.inv_u_dir.x, lo_.x, nx, cap_.x);
+    exit_axis(r.u_dir.y, r.u_origin.y, r.inv_u_dir.y, lo_.y, ny, cap_.y);
+    exit_axis(r.u_dir.z, r.u_origin.z, r.inv_u_dir.z, lo_.z, nz, cap_.z);
+    const float x = (t_exit - r.t0) / dt_;
+    // x >= 0 but for rounding, where truncation only errs high, which the check below corrects.
+    std::int64_t m = x < static_cast<float>(k_end) ? static_cast<std::int64_t>(x) + 1 : k_end + 1;
+    m = std::max(m, k + 1);
+    const auto in_node = [&](std::int64_t j) {
+      const CellSampler::Cell c = locate(r, j);
+      return ((c.x - lo_.x) >> shift) == nx && ((c.y - lo_.y) >> shift) == ny &&
+             ((c.z - lo_.z) >> shift) == nz;
+    };
+    if (m - 1 > k && !in_node(m - 1)) {
+      // The estimate overshot by rounding, mostly by one sample: find the run's last sample,
+      // k <= last < m - 1.
+      std::int64_t in = k, out = m - 1;
+      if (out - 1 > in && in_node(out - 1)) {
+        in = out - 1;
+      } else {
+        if (out - 1 > in) out = out - 1;
+        while (out - in > 1) {
+          const std::int64_t mid = in + (out - in) / 2;
+          (in_node(mid) ? in : out) = mid;
+        }
+      }
+      m = in + 1;
     }
-    ++level;
+    if (m > k_end) return m;
+    k = m;
+    cell = locate(r, k);
+    if (brick_flag(cell) != flag) return k;
   }
-  const int shift = MinMaxOctree::kBrickShift + level;
-  const int nx = rx >> shift, ny = ry >> shift, nz = rz >> shift;
-  float t_exit = std::numeric_limits<float>::infinity();
-  const auto exit_axis = [&](float d, float o, float inv, int lo, int node, int cap) {
-    if (d > 0.0f) {
-      const int c_hi = lo + ((node + 1) << shift);
-      if (c_hi <= cap) t_exit = std::min(t_exit, (static_cast<float>(c_hi) - o) * inv);
-    } else if (d < 0.0f) {
-      const int c_lo = lo + (node << shift);
-      if (c_lo > 0) t_exit = std::min(t_exit, (static_cast<float>(c_lo) - o) * inv);
-    }
-  };
-  exit_axis(r.u_dir.x, r.u_origin.x, r.inv_u_dir.x, lo_.x, nx, cap_.x);
-  exit_axis(r.u_dir.y, r.u_origin.y, r.inv_u_dir.y, lo_.y, ny, cap_.y);
-  exit_axis(r.u_dir.z, r.u_origin.z, r.inv_u_dir.z, lo_.z, nz, cap_.z);
-  const float x = (t_exit - r.t0) / dt_;
-  // x >= 0 but for rounding, where truncation only errs high, which the check below corrects.
-  std::int64_t m = x < static_cast<float>(k_end) ? static_cast<std::int64_t>(x) + 1 : k_end + 1;
-  m = std::max(m, k + 1);
-  const auto in_node = [&](std::int64_t j) {
-    const CellSampler::Cell c = locate(r, j);
-    return ((c.x - lo_.x) >> shift) == nx && ((c.y - lo_.y) >> shift) == ny &&
-           ((c.z - lo_.z) >> shift) == nz;
-  };
-  if (m - 1 > k && !in_node(m - 1)) {
-    // The estimate overshot by rounding: find the run's last sample, k <= last < m - 1.
-    std::int64_t in = k, out = m - 1;
-    while (out - in > 1) {
-      const std::int64_t mid = in + (out - in) / 2;
-      (in_node(mid) ? in : out) = mid;
-    }
-    m = in + 1;
-  }
-  return m;
 }
 
 Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats) const {
