@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -147,25 +148,29 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
     }
   }
   // Per brick, the coarsest level up to which every node holding it has the brick's flag: the
-  // node that a skip starting in the brick jumps over.
-  skip_level_.resize(static_cast<std::size_t>(counts_[0].x) *
-                     static_cast<std::size_t>(counts_[0].y) *
-                     static_cast<std::size_t>(counts_[0].z));
+  // node that a skip starting in the brick jumps over. Found top-down for every node: a node's
+  // level is its parent's when the parent has the node's flag, else its own.
   const int levels = octree_->levels();
-  for (int bz = 0; bz < counts_[0].z; ++bz) {
-    for (int by = 0; by < counts_[0].y; ++by) {
-      for (int bx = 0; bx < counts_[0].x; ++bx) {
-        const glm::ivec3 b(bx, by, bz);
-        const std::size_t i = octree_->node_offset(0, b);
-        int level = 0;
-        while (level + 1 < levels &&
-               skip_[octree_->node_offset(level + 1, b >> (level + 1))] == skip_[i]) {
-          ++level;
+  std::vector<std::uint8_t> up(skip_.size());
+  for (int level = levels - 1; level >= 0; --level) {
+    const glm::ivec3 n = counts_[static_cast<std::size_t>(level)];
+    for (int z = 0; z < n.z; ++z) {
+      for (int y = 0; y < n.y; ++y) {
+        for (int x = 0; x < n.x; ++x) {
+          const glm::ivec3 node(x, y, z);
+          const std::size_t i = octree_->node_offset(level, node);
+          up[i] = static_cast<std::uint8_t>(level);
+          if (level + 1 < levels) {
+            const std::size_t parent = octree_->node_offset(level + 1, node >> 1);
+            if (skip_[parent] == skip_[i]) up[i] = up[parent];
+          }
         }
-        skip_level_[i] = static_cast<std::uint8_t>(level);
       }
     }
   }
+  up.resize(static_cast<std::size_t>(counts_[0].x) * static_cast<std::size_t>(counts_[0].y) *
+            static_cast<std::size_t>(counts_[0].z));
+  skip_level_ = std::move(up);
 }
 
 // The first sample from k on whose brick's flag is not `flag` (k_end + 1 if none), where sample k's
