@@ -47,6 +47,8 @@ def main() -> int:
     ap.add_argument("--frames", type=int, default=6)
     ap.add_argument("--data", default=None, help="comma-separated cube edges, e.g. 64,128,192")
     ap.add_argument("--systems", default=None, help="comma-separated system edges, e.g. 2,3,4,5,6")
+    ap.add_argument("--wire", default="float32", choices=["float32", "half", "unorm8"],
+                    help="pixel format of the redistribution and gather")
     args = ap.parse_args()
 
     data = [int(d) for d in (args.data or ("64,128" if args.quick else "64,128,192,256")).split(",")]
@@ -64,7 +66,7 @@ def main() -> int:
             n = s ** 3
             report = dr.run_deltacast(args.deltacast, n, [
                 "--volume", f"gaussian:{d}", "--image", "256x256", "--mode", "iso",
-                "--frames", str(args.frames + 1), "--orbit", "5", "--no-output"] + accel)
+                "--frames", str(args.frames + 1), "--orbit", "5", "--no-output", "--wire", args.wire] + accel)
             frames = report["frames"][1:]  # the first frame warms caches and MPI connections
             emulated = len(frames) / sum(f["emulated_s"] for f in frames)
             wall = len(frames) / sum(f["frame_wall_s"] for f in frames)
@@ -77,7 +79,7 @@ def main() -> int:
                          "paper_fps": PAPER_FPS.get((d, s), ""), "block_32": d == 32 * s})
             print(f"{d}^3 on {n} ranks: emulated {emulated:.2f} fps, wall {wall:.2f} fps", file=sys.stderr)
 
-    stem = args.out / "fig16_fps"
+    stem = args.out / ("fig16_fps" + ("" if args.wire == "float32" else f"_{args.wire}"))
     with open(f"{stem}.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
@@ -102,13 +104,25 @@ def main() -> int:
         f"machine: {dr.machine_line()}"
         + (f"; up to {max(systems) ** 3} ranks share {cores} cores (oversubscribed)" if max(systems) ** 3 > cores else ""),
         f"command: mpirun -np S^3 deltacast --volume gaussian:D --image 256x256 --mode iso --frames "
-        f"{args.frames + 1} --orbit 5 --no-output {' '.join(accel)} (first frame dropped)",
+        f"{args.frames + 1} --orbit 5 --no-output --wire {args.wire} {' '.join(accel)} (first frame dropped)",
         "cells: emulated fps / wall fps here (the paper's Delta figure); bold: 32^3 voxels per node, as the paper underlines",
         "emulated fps: 1 / (max render thread-CPU + network + max composite thread-CPU); network: "
         + ", ".join(sorted({r['network_source'] for r in rows})) + " (see the CSV per cell)",
         "wall fps: real frame rate on this machine, all ranks time-sliced onto its cores",
     ]
-    dr.write_markdown(Path(f"{stem}.md"), "Fig. 16: rendering performance (frames per second)", header, cols, table)
+    # Where the emulated frame time goes: the slowest rank's render CPU against the network.
+    split = [[f"{d}^3"] + [f"{by[(d, s)]['render_cpu_max_ms']:.1f} / {by[(d, s)]['network_ms']:.1f}"
+                           for s in systems] for d in data]
+    notes = ["", "Emulated frame time split, ms: max render CPU / network (redistribution + gather, "
+             "as priced above)", "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    notes += ["| " + " | ".join(row) + " |" for row in split]
+    diag = [by[(32 * s, s)] for s in systems if (32 * s, s) in by]
+    if len(diag) > 1:
+        notes += ["", f"- 32^3 per node (the paper's underlined diagonal): emulated fps "
+                  + ", ".join(f"{r['emulated_fps']:.1f} at {r['ranks']}" for r in diag)
+                  + f"; the paper's Delta: {', '.join(str(PAPER_FPS.get((r['data'], r['system']), '-')) for r in diag)}"]
+    dr.write_markdown(Path(f"{stem}.md"), "Fig. 16: rendering performance (frames per second)", header, cols, table,
+                      notes)
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for d in data:

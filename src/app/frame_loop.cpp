@@ -280,7 +280,7 @@ FrameResult FramePipeline::render(const Camera& camera) {
     const std::uint64_t before = comm_.counters().bytes_sent;
     const PhaseClock clock;
     const double start = wall_seconds();
-    result.frame = gather(comm_, regions_, owner_, composited, kRoot);
+    result.frame = gather(comm_, regions_, owner_, composited, kRoot, options_.wire_format);
     rec.gather_bytes = comm_.counters().bytes_sent - before;
     if (options_.emulate_network) {
       std::vector<std::uint64_t> row(static_cast<std::size_t>(comm_.size()), 0);

@@ -252,7 +252,8 @@ ParseResult parse_options(int argc, const char* const* argv) {
       ->capture_default_str();
   std::string wire = "float32";
   app.add_option("--wire", wire,
-                 "pixel format on the wire: float32 (16 B/px) | half (8 B/px) | unorm8 (4 B/px)")
+                 "pixel format of the redistribution and the gather: float32 (16 B/px, lossless) | "
+                 "half (8 B/px) | unorm8 (4 B/px)")
       ->capture_default_str();
   app.add_flag("--emulate-network", o.emulate_network,
                "hold each exchange until the routed mesh model's time for its bytes has passed");
