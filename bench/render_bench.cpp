@@ -8,7 +8,8 @@
 //
 // Frame time is the wall time of render_block for the whole volume as one block (one rank),
 // with the octree built beforehand (its build time is printed once per size): the best of N
-// frames, and their mean. Samples per second counts samples taken (volume reads of owned
+// frames, and their mean; cpu_ms is the best frame's process CPU time (all threads), the measure
+// to compare on a loaded machine. Samples per second counts samples taken (volume reads of owned
 // positions) per second of that best frame. The image column is a digest of the frame's pixels,
 // for checking that a change to the caster leaves images bit-identical.
 #include <benchmark/benchmark.h>
@@ -18,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <random>
@@ -45,6 +47,14 @@ struct Scene {
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
+}
+
+// CPU time of the whole process (all threads), ms: unlike wall time it leaves out the time other
+// processes hold the cores, so it still says something on a loaded machine.
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
 }
 
 const Scene& scene(int n) {
@@ -239,8 +249,9 @@ int run_table(int argc, char** argv) {
   std::printf(
       "# default view, perspective fovy 30, %dx%d, step %.2f voxel; best and mean of %d frames\n",
       px, px, static_cast<double>(step), frames);
-  std::printf("%5s %4s %-17s %3s %9s %9s %12s %10s %9s %8s %8s\n", "size", "mode", "accel", "thr",
-              "best_ms", "mean_ms", "samples", "Msamp/s", "ns/samp", "rays%", "image");
+  std::printf("%5s %4s %-17s %3s %9s %9s %9s %12s %10s %9s %8s %8s\n", "size", "mode", "accel",
+              "thr", "best_ms", "mean_ms", "cpu_ms", "samples", "Msamp/s", "ns/samp", "rays%",
+              "image");
   for (int n : sizes) {
     const Scene& s = scene(n);
     std::printf("# %d^3: octree built in %.1f ms (%d levels)\n", n, s.octree_build_ms,
@@ -259,22 +270,24 @@ int run_table(int argc, char** argv) {
           settings.art_threshold = acc.art ? 0.98f : 1.0f;
           settings.adaptive = acc.adaptive;
           settings.threads = threads;
-          double best = 1e300, total = 0.0;
+          double best = 1e300, total = 0.0, best_cpu = 1e300;
           RenderStats stats;
           std::uint32_t digest = 0;
           for (int f = 0; f < frames; ++f) {
             stats = {};
+            const double cpu_start = process_cpu_ms();
             const auto start = std::chrono::steady_clock::now();
             const Image image = render_block(camera, s.voxels, s.octree, s.all, settings, &stats);
             const double ms = ms_since(start);
+            best_cpu = std::min(best_cpu, process_cpu_ms() - cpu_start);
             benchmark::DoNotOptimize(image.pixels().data());
             digest = image_digest(image);
             best = std::min(best, ms);
             total += ms;
           }
           const double samples = static_cast<double>(stats.samples);
-          std::printf("%5d %4s %-17s %3d %9.2f %9.2f %12.0f %10.1f %9.2f %8.1f %08x\n", n,
-                      mode_name, acc.name, threads, best, total / frames, samples,
+          std::printf("%5d %4s %-17s %3d %9.2f %9.2f %9.2f %12.0f %10.1f %9.2f %8.1f %08x\n", n,
+                      mode_name, acc.name, threads, best, total / frames, best_cpu, samples,
                       samples / (best * 1e3), best * 1e6 * threads / std::max(samples, 1.0),
                       100.0 * static_cast<double>(stats.rays_cast) /
                           static_cast<double>(std::max<std::uint64_t>(stats.pixels, 1)),

@@ -125,6 +125,58 @@ class CellSampler {
     const __m128 fz = _mm_shuffle_ps(frac, frac, 0xaa);
     return _mm_add_ss(cy, _mm_mul_ss(fz, _mm_sub_ss(c1, cy)));
   }
+  // Four samples at once, sample j in lane j of every register (structure of arrays).
+  struct Cells4 {
+    __m128i x, y, z;    // the cell's global index per axis
+    __m128 fx, fy, fz;  // the fraction within it
+  };
+
+  // locate_lanes for four positions given per axis: lane j of each result is what locate_lanes
+  // gives for the position (ux, uy, uz) of lane j, by the same operations in the same order.
+  Cells4 locate4(__m128 ux, __m128 uy, __m128 uz) const {
+    Cells4 c;
+    locate_axis(ux, hi4_x_, cap4_x_, &c.x, &c.fx);
+    locate_axis(uy, hi4_y_, cap4_y_, &c.y, &c.fy);
+    locate_axis(uz, hi4_z_, cap4_z_, &c.z, &c.fz);
+    return c;
+  }
+
+  // True when read4 applies: pairs(), and every index inside the block fits 32 bits.
+  bool quads() const {
+    return pairs() && count_ < (std::ptrdiff_t{1} << 31);
+  }
+
+  // read_lanes for the four cells, lane j for cell j, bit for bit: the same interpolations of
+  // the same corner values in the same order, done for four cells at once. Requires quads() and
+  // every cell inside the block.
+  __m128 read4(const Cells4& c) const {
+    // The offset of each cell's corner from the block's first voxel, in 32 bits: the local
+    // coordinates are non-negative and the offset is below count_.
+    const __m128i w =
+        _mm_add_epi32(_mm_sub_epi32(c.y, lo4_y_), mul32(_mm_sub_epi32(c.z, lo4_z_), size4_y_));
+    const __m128i i = _mm_add_epi32(_mm_sub_epi32(c.x, lo4_x_), mul32(w, size4_x_));
+    alignas(16) std::int32_t at[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(at), i);
+    __m128 r0[4], r1[4];  // per cell: rows (y, z), (y + 1, z) and (y, z + 1), (y + 1, z + 1)
+    for (int j = 0; j < 4; ++j) {
+      const float* p = base_ + at[j];
+      r0[j] = _mm_loadh_pi(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))),
+                           reinterpret_cast<const __m64*>(p + dy_));
+      r1[j] =
+          _mm_loadh_pi(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + dz_))),
+                       reinterpret_cast<const __m64*>(p + dz_ + dy_));
+    }
+    // Per corner, the four cells' values: v000 v100 v010 v110, and v001 v101 v011 v111.
+    _MM_TRANSPOSE4_PS(r0[0], r0[1], r0[2], r0[3]);
+    _MM_TRANSPOSE4_PS(r1[0], r1[1], r1[2], r1[3]);
+    const auto lerp = [](__m128 f, __m128 a, __m128 b) {
+      return _mm_add_ps(a, _mm_mul_ps(f, _mm_sub_ps(b, a)));
+    };
+    const __m128 c00 = lerp(c.fx, r0[0], r0[1]), c10 = lerp(c.fx, r0[2], r0[3]);
+    const __m128 c01 = lerp(c.fx, r1[0], r1[1]), c11 = lerp(c.fx, r1[2], r1[3]);
+    const __m128 c0 = lerp(c.fy, c00, c10), c1 = lerp(c.fy, c01, c11);
+    return lerp(c.fz, c0, c1);
+  }
 #endif
 
   float read(const Cell& c) const {
@@ -159,8 +211,28 @@ class CellSampler {
   float hi_x_ = 0.0f, hi_y_ = 0.0f, hi_z_ = 0.0f;
   int cap_x_ = 0, cap_y_ = 0, cap_z_ = 0;
 #if defined(__SSE2__)
+  // One axis of locate_lanes, four positions at once.
+  static void locate_axis(__m128 u, __m128 hi, __m128 cap, __m128i* cell, __m128* frac) {
+    const __m128 c = _mm_min_ps(hi, _mm_max_ps(_mm_setzero_ps(), u));
+    const __m128 i = _mm_min_ps(cap, _mm_cvtepi32_ps(_mm_cvttps_epi32(c)));
+    *frac = _mm_sub_ps(c, i);
+    *cell = _mm_cvttps_epi32(i);
+  }
+  // The low 32 bits of a * b per lane, for b the same in every lane (SSE2 has no pmulld).
+  static __m128i mul32(__m128i a, __m128i b) {
+    const __m128i even = _mm_mul_epu32(a, b), odd = _mm_mul_epu32(_mm_srli_epi64(a, 32), b);
+    return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)),
+                              _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
+  }
+
   __m128 hi4_ = _mm_setzero_ps(), cap4_ = _mm_setzero_ps();
+  // Per axis, in every lane: hi and cap as above, the block's lo corner and size.
+  __m128 hi4_x_ = _mm_setzero_ps(), hi4_y_ = _mm_setzero_ps(), hi4_z_ = _mm_setzero_ps();
+  __m128 cap4_x_ = _mm_setzero_ps(), cap4_y_ = _mm_setzero_ps(), cap4_z_ = _mm_setzero_ps();
+  __m128i lo4_x_ = _mm_setzero_si128(), lo4_y_ = _mm_setzero_si128(), lo4_z_ = _mm_setzero_si128();
+  __m128i size4_x_ = _mm_setzero_si128(), size4_y_ = _mm_setzero_si128();
 #endif
+  std::ptrdiff_t count_ = 0;  // voxels in the block
 };
 
 class BlockCaster {
@@ -216,7 +288,9 @@ class BlockCaster {
     return skip_[static_cast<std::size_t>(bx + bricks_x_ * (by + bricks_y_ * bz))];
   }
   // The same loops as cast_dvr and cast_iso, in vector registers, with the brick's skip flag
-  // looked up only when a sample enters another brick. Require sampler_.pairs().
+  // looked up only when a sample enters another brick. cast_dvr_lanes requires
+  // sampler_.quads() and k_lo, k_hi within 32 bits with room for 4 more; cast_iso_lanes
+  // requires sampler_.pairs().
   Rgba cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                       RenderStats& stats) const;
   Rgba cast_iso_lanes(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,

@@ -93,7 +93,19 @@ CellSampler::CellSampler(const VoxelBlock& voxels) {
   hi4_ = _mm_setr_ps(hi_x_, hi_y_, hi_z_, 0.0f);
   cap4_ = _mm_setr_ps(static_cast<float>(cap_x_), static_cast<float>(cap_y_),
                       static_cast<float>(cap_z_), 0.0f);
+  hi4_x_ = _mm_set1_ps(hi_x_);
+  hi4_y_ = _mm_set1_ps(hi_y_);
+  hi4_z_ = _mm_set1_ps(hi_z_);
+  cap4_x_ = _mm_set1_ps(static_cast<float>(cap_x_));
+  cap4_y_ = _mm_set1_ps(static_cast<float>(cap_y_));
+  cap4_z_ = _mm_set1_ps(static_cast<float>(cap_z_));
+  lo4_x_ = _mm_set1_epi32(lo.x);
+  lo4_y_ = _mm_set1_epi32(lo.y);
+  lo4_z_ = _mm_set1_epi32(lo.z);
+  size4_x_ = _mm_set1_epi32(size.x);
+  size4_y_ = _mm_set1_epi32(size.y);
 #endif
+  count_ = static_cast<std::ptrdiff_t>(voxels.values().size());
 }
 
 namespace {
@@ -243,9 +255,14 @@ Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats) const {
   const std::int64_t k_lo = run.begin, k_hi = run.end - 1;
   ++stats.rays;
 #if defined(__SSE2__)
-  if (sampler_.pairs()) {
-    return settings_.mode == RenderMode::Dvr ? cast_dvr_lanes(r, k_lo, k_hi, stats)
-                                             : cast_iso_lanes(r, k_lo, k_hi, stats);
+  if (settings_.mode == RenderMode::Dvr) {
+    // cast_dvr_lanes holds sample indices in 32 bits.
+    constexpr std::int64_t kLimit = std::numeric_limits<std::int32_t>::max() - 4;
+    if (sampler_.quads() && k_lo >= -kLimit && k_hi <= kLimit) {
+      return cast_dvr_lanes(r, k_lo, k_hi, stats);
+    }
+  } else if (sampler_.pairs()) {
+    return cast_iso_lanes(r, k_lo, k_hi, stats);
   }
 #endif
   return settings_.mode == RenderMode::Dvr ? cast_dvr(r, k_lo, k_hi, stats)
@@ -376,6 +393,13 @@ bool BlockCaster::add_crossing(const RaySetup& r, std::int64_t k, bool prev_know
 }
 
 #if defined(__SSE2__)
+// Samples go four at a time, sample k + j in lane j: their positions, cells, reads and table
+// entries do not depend on the accumulator, so they are computed together, four independent
+// chains in the same instructions, and then accumulated in sample order with the termination
+// test after each. Only the leading samples of the four that lie in the run and in sample k's
+// brick are accumulated; the others were computed for nothing and are taken again after their
+// brick's flag has been looked at. Each sample's operations are those of
+// Accumulator::add_lookup(table_, read(locate(r, k))), lane by lane.
 Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                                  RenderStats& stats) const {
   const __m128 o = _mm_load_ps(r.origin4), d = _mm_load_ps(r.dir4);
@@ -384,52 +408,92 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
   const auto at = [&](std::int64_t k) {
     return _mm_add_ps(o, _mm_mul_ps(_mm_set1_ps(t0 + static_cast<float>(k) * dt), d));
   };
+  const __m128 ox = _mm_set1_ps(r.origin4[0]), oy = _mm_set1_ps(r.origin4[1]),
+               oz = _mm_set1_ps(r.origin4[2]);
+  const __m128 dx = _mm_set1_ps(r.dir4[0]), dy = _mm_set1_ps(r.dir4[1]),
+               dz = _mm_set1_ps(r.dir4[2]);
+  const __m128 t0s = _mm_set1_ps(t0), dts = _mm_set1_ps(dt);
   const float* table = table_.data();
-  const __m128 t_lo = _mm_set_ss(table_.index_lo()), t_scale = _mm_set_ss(table_.index_scale());
-  const __m128 t_last = _mm_set_ss(table_.index_last()), one = _mm_set1_ps(1.0f);
+  const __m128 t_lo = _mm_set1_ps(table_.index_lo()), t_scale = _mm_set1_ps(table_.index_scale());
+  const __m128 t_last = _mm_set1_ps(table_.index_last()), one = _mm_set1_ps(1.0f);
   const float art = settings_.art_threshold;
   const bool skipping = skipping_;
+  // k fits 32 bits (cast() checks), so converting it from 32 bits gives the same float.
+  const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
+  const __m128i k_hi4 = _mm_set1_epi32(static_cast<std::int32_t>(k_hi));
   __m128 acc = _mm_setzero_ps();
   std::uint64_t taken = 0;
   std::int64_t k = k_lo;
-  __m128i cell;
-  __m128 frac;
-  sampler_.locate_lanes(at(k), &cell, &frac);
   bool done = false;
   while (!done) {
     assert(inside(position(r, k), box_lo_, box_hi_));
-    __m128i brick = _mm_setzero_si128();
+    __m128i bx = _mm_setzero_si128(), by = bx, bz = bx;  // sample k's brick, in every lane
     if (skipping) {
-      brick = brick_lanes(cell);
+      __m128i cell;
+      __m128 frac;
+      sampler_.locate_lanes(at(k), &cell, &frac);
+      const __m128i brick = brick_lanes(cell);
       if (const std::uint8_t flag = brick_flag(brick); flag != 0) {
         k = skip_end(r, k, k_hi, flag);
         if (k > k_hi) break;
-        sampler_.locate_lanes(at(k), &cell, &frac);
         continue;
       }
+      bx = _mm_shuffle_epi32(brick, 0x00);
+      by = _mm_shuffle_epi32(brick, 0x55);
+      bz = _mm_shuffle_epi32(brick, 0xaa);
     }
     // The samples up to the next brick: their flag is this one's.
     for (;;) {
-      ++taken;
-      // Accumulator::add_lookup(table_, read(cell)), operation for operation.
-      const __m128 v = sampler_.read_lanes(cell, frac);
-      __m128 x = _mm_mul_ss(_mm_sub_ss(v, t_lo), t_scale);
-      x = _mm_min_ss(t_last, _mm_max_ss(_mm_setzero_ps(), x));  // StepTable::entry's clamp
+      const __m128i kj = _mm_add_epi32(_mm_set1_epi32(static_cast<std::int32_t>(k)), lane);
+      const __m128i past = _mm_cmpgt_epi32(kj, k_hi4);
+      // Past the run's end the last sample is read again (a read outside the run could fall
+      // outside the block), never accumulated.
+      const __m128i kc = _mm_or_si128(_mm_and_si128(past, k_hi4), _mm_andnot_si128(past, kj));
+      const __m128 t = _mm_add_ps(t0s, _mm_mul_ps(_mm_cvtepi32_ps(kc), dts));
+      const CellSampler::Cells4 c =
+          sampler_.locate4(_mm_add_ps(ox, _mm_mul_ps(t, dx)), _mm_add_ps(oy, _mm_mul_ps(t, dy)),
+                           _mm_add_ps(oz, _mm_mul_ps(t, dz)));
+      __m128i keep = _mm_andnot_si128(past, _mm_set1_epi32(-1));
+      if (skipping) {
+        const auto same = [&](__m128i cell, int lo, __m128i b) {
+          return _mm_cmpeq_epi32(
+              _mm_srai_epi32(_mm_sub_epi32(cell, _mm_set1_epi32(lo)), MinMaxOctree::kBrickShift),
+              b);
+        };
+        keep = _mm_and_si128(
+            keep, _mm_and_si128(same(c.x, lo_.x, bx),
+                                _mm_and_si128(same(c.y, lo_.y, by), same(c.z, lo_.z, bz))));
+      }
+      // The leading samples that belong here; none when sample k is in another brick already.
+      const int m = __builtin_ctz(~static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(keep))));
+      if (m == 0) break;
+      // StepTable::lookup of each lane's value: the clamped table position, then the entries.
+      __m128 x = _mm_mul_ps(_mm_sub_ps(sampler_.read4(c), t_lo), t_scale);
+      x = _mm_min_ps(t_last, _mm_max_ps(_mm_setzero_ps(), x));  // StepTable::entry's clamp
       const __m128i xi = _mm_cvttps_epi32(x);
-      const __m128 f = _mm_sub_ss(x, _mm_cvtepi32_ps(xi));
-      const float* e = table + 4 * static_cast<std::ptrdiff_t>(_mm_cvtsi128_si32(xi));
-      const __m128 a = _mm_loadu_ps(e), b = _mm_loadu_ps(e + 4);
-      const __m128 s = _mm_add_ps(a, _mm_mul_ps(_mm_shuffle_ps(f, f, 0x00), _mm_sub_ps(b, a)));
-      acc = _mm_add_ps(acc, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(acc, acc, 0xff)), s));
-      if (_mm_cvtss_f32(_mm_shuffle_ps(acc, acc, 0xff)) >= art || ++k > k_hi) {
+      alignas(16) float f[4];
+      alignas(16) std::int32_t e[4];
+      _mm_store_ps(f, _mm_sub_ps(x, _mm_cvtepi32_ps(xi)));
+      _mm_store_si128(reinterpret_cast<__m128i*>(e), xi);
+      int j = 0;
+      for (; j < m; ++j) {
+        const float* p = table + 4 * static_cast<std::ptrdiff_t>(e[j]);
+        const __m128 a = _mm_loadu_ps(p), b = _mm_loadu_ps(p + 4);
+        const __m128 s = _mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(f[j]), _mm_sub_ps(b, a)));
+        acc = _mm_add_ps(acc, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(acc, acc, 0xff)), s));
+        if (_mm_cvtss_f32(_mm_shuffle_ps(acc, acc, 0xff)) >= art) {
+          done = true;
+          ++j;
+          break;
+        }
+      }
+      taken += static_cast<std::uint64_t>(j);
+      k += j;
+      if (done || k > k_hi) {
         done = true;
         break;
       }
-      sampler_.locate_lanes(at(k), &cell, &frac);
-      if (skipping &&
-          _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(brick_lanes(cell), brick))) != 0xf) {
-        break;
-      }
+      if (m < 4) break;  // sample k is in another brick
     }
   }
   stats.samples += taken;

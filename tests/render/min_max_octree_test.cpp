@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "block_caster.h"
@@ -36,6 +37,51 @@ TEST(MinMaxOctree, ConstantVolumeHasPointRanges) {
     EXPECT_EQ(r.max, 0.25f);
   }
 }
+
+#if defined(__SSE2__)
+// Four samples at once (CellSampler::locate4, read4) give each lane exactly the cell and value of
+// one sample at a time (locate_lanes, read_lanes, VoxelBlock::sample_index), in a block at the
+// grid's origin, where positions off the grid are clamped, and in one inside the grid.
+TEST(CellSampler, FourAtOnceEqualsOneAtATime) {
+  const GridInfo grid = unit_cube_grid({41, 35, 30});
+  for (const Box3i& box : {Box3i{glm::ivec3(0), grid.dims}, Box3i{{7, 3, 11}, {30, 35, 26}}}) {
+    const VoxelBlock voxels = field_block(grid, box);
+    const detail::CellSampler sampler(voxels);
+    ASSERT_TRUE(sampler.quads());
+    const bool whole = box.lo == glm::ivec3(0) && box.hi == grid.dims;
+    const glm::vec3 lo = whole ? glm::vec3(-3.0f) : glm::vec3(box.lo);
+    const glm::vec3 hi = whole ? glm::vec3(grid.dims) + 2.0f : glm::vec3(box.hi - 1);
+    std::mt19937 rng(11);
+    for (int i = 0; i < 5000; ++i) {
+      alignas(16) float u[3][4];
+      for (int j = 0; j < 4; ++j) {
+        for (int a = 0; a < 3; ++a) {
+          u[a][j] = std::uniform_real_distribution<float>(lo[a], hi[a])(rng);
+        }
+      }
+      if (i % 7 == 0) u[0][1] = std::floor(u[0][1]);  // cell corners exactly
+      const detail::CellSampler::Cells4 c =
+          sampler.locate4(_mm_load_ps(u[0]), _mm_load_ps(u[1]), _mm_load_ps(u[2]));
+      alignas(16) int cx[4], cy[4], cz[4];
+      alignas(16) float v[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(cx), c.x);
+      _mm_store_si128(reinterpret_cast<__m128i*>(cy), c.y);
+      _mm_store_si128(reinterpret_cast<__m128i*>(cz), c.z);
+      _mm_store_ps(v, sampler.read4(c));
+      for (int j = 0; j < 4; ++j) {
+        __m128i cell;
+        __m128 frac;
+        sampler.locate_lanes(_mm_setr_ps(u[0][j], u[1][j], u[2][j], 0.0f), &cell, &frac);
+        alignas(16) int c1[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(c1), cell);
+        ASSERT_EQ(glm::ivec3(cx[j], cy[j], cz[j]), glm::ivec3(c1[0], c1[1], c1[2]));
+        ASSERT_EQ(v[j], _mm_cvtss_f32(sampler.read_lanes(cell, frac)));
+        ASSERT_EQ(v[j], voxels.sample_index({u[0][j], u[1][j], u[2][j]}));
+      }
+    }
+  }
+}
+#endif
 
 // Every interpolated value at a position within reach of the block lies in the range of the node
 // that holds its cell, at every level: what makes skipping exact.
