@@ -24,6 +24,15 @@
 
 namespace deltacast::detail {
 
+#if defined(__SSE2__)
+// The low 32 bits of a * b per lane, for b the same in every lane (SSE2 has no pmulld).
+inline __m128i mul32(__m128i a, __m128i b) {
+  const __m128i even = _mm_mul_epu32(a, b), odd = _mm_mul_epu32(_mm_srli_epi64(a, 32), b);
+  return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)),
+                            _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
+}
+#endif
+
 // Everything about one ray that does not depend on the block, computed the same way by every
 // block so that sample positions agree bit for bit (sample_range.h).
 struct RaySetup : SampleRay {
@@ -218,13 +227,6 @@ class CellSampler {
     *frac = _mm_sub_ps(c, i);
     *cell = _mm_cvttps_epi32(i);
   }
-  // The low 32 bits of a * b per lane, for b the same in every lane (SSE2 has no pmulld).
-  static __m128i mul32(__m128i a, __m128i b) {
-    const __m128i even = _mm_mul_epu32(a, b), odd = _mm_mul_epu32(_mm_srli_epi64(a, 32), b);
-    return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)),
-                              _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
-  }
-
   __m128 hi4_ = _mm_setzero_ps(), cap4_ = _mm_setzero_ps();
   // Per axis, in every lane: hi and cap as above, the block's lo corner and size.
   __m128 hi4_x_ = _mm_setzero_ps(), hi4_y_ = _mm_setzero_ps(), hi4_z_ = _mm_setzero_ps();

@@ -393,21 +393,16 @@ bool BlockCaster::add_crossing(const RaySetup& r, std::int64_t k, bool prev_know
 }
 
 #if defined(__SSE2__)
-// Samples go four at a time, sample k + j in lane j: their positions, cells, reads and table
-// entries do not depend on the accumulator, so they are computed together, four independent
-// chains in the same instructions, and then accumulated in sample order with the termination
-// test after each. Only the leading samples of the four that lie in the run and in sample k's
-// brick are accumulated; the others were computed for nothing and are taken again after their
-// brick's flag has been looked at. Each sample's operations are those of
+// Samples go four at a time, sample k + j in lane j: their positions, cells, bricks, reads and
+// table entries do not depend on the accumulator, so they are computed together, four
+// independent chains in the same instructions, and then accumulated in sample order with the
+// termination test after each. Only the leading samples of the four that lie in the run and in
+// bricks that may contribute are accumulated; the first in a brick that cannot starts a skip,
+// and the ones after it were computed for nothing. Each sample's operations are those of
 // Accumulator::add_lookup(table_, read(locate(r, k))), lane by lane.
 Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                                  RenderStats& stats) const {
-  const __m128 o = _mm_load_ps(r.origin4), d = _mm_load_ps(r.dir4);
   const float t0 = r.t0, dt = dt_;
-  // position(r, k), the same operations as SampleRay::position.
-  const auto at = [&](std::int64_t k) {
-    return _mm_add_ps(o, _mm_mul_ps(_mm_set1_ps(t0 + static_cast<float>(k) * dt), d));
-  };
   const __m128 ox = _mm_set1_ps(r.origin4[0]), oy = _mm_set1_ps(r.origin4[1]),
                oz = _mm_set1_ps(r.origin4[2]);
   const __m128 dx = _mm_set1_ps(r.dir4[0]), dy = _mm_set1_ps(r.dir4[1]),
@@ -421,52 +416,42 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
   // k fits 32 bits (cast() checks), so converting it from 32 bits gives the same float.
   const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
   const __m128i k_hi4 = _mm_set1_epi32(static_cast<std::int32_t>(k_hi));
+  const __m128i lo_x = _mm_set1_epi32(lo_.x), lo_y = _mm_set1_epi32(lo_.y),
+                lo_z = _mm_set1_epi32(lo_.z);
+  const __m128i bricks_x = _mm_set1_epi32(bricks_x_), bricks_y = _mm_set1_epi32(bricks_y_);
+  const std::uint8_t* skip = skip_.data();
   __m128 acc = _mm_setzero_ps();
   std::uint64_t taken = 0;
   std::int64_t k = k_lo;
-  bool done = false;
-  while (!done) {
+  for (;;) {
     assert(inside(position(r, k), box_lo_, box_hi_));
-    __m128i bx = _mm_setzero_si128(), by = bx, bz = bx;  // sample k's brick, in every lane
+    const __m128i kj = _mm_add_epi32(_mm_set1_epi32(static_cast<std::int32_t>(k)), lane);
+    const __m128i past = _mm_cmpgt_epi32(kj, k_hi4);
+    // Past the run's end the last sample is read again (a read outside the run could fall
+    // outside the block), never accumulated.
+    const __m128i kc = _mm_or_si128(_mm_and_si128(past, k_hi4), _mm_andnot_si128(past, kj));
+    const __m128 t = _mm_add_ps(t0s, _mm_mul_ps(_mm_cvtepi32_ps(kc), dts));
+    const CellSampler::Cells4 c =
+        sampler_.locate4(_mm_add_ps(ox, _mm_mul_ps(t, dx)), _mm_add_ps(oy, _mm_mul_ps(t, dy)),
+                         _mm_add_ps(oz, _mm_mul_ps(t, dz)));
+    // Bit j: sample k + j is in the run and, skipping, in a brick that may contribute.
+    unsigned keep = ~static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(past))) & 0xfu;
+    alignas(16) std::int32_t brick[4];
     if (skipping) {
-      __m128i cell;
-      __m128 frac;
-      sampler_.locate_lanes(at(k), &cell, &frac);
-      const __m128i brick = brick_lanes(cell);
-      if (const std::uint8_t flag = brick_flag(brick); flag != 0) {
-        k = skip_end(r, k, k_hi, flag);
-        if (k > k_hi) break;
-        continue;
-      }
-      bx = _mm_shuffle_epi32(brick, 0x00);
-      by = _mm_shuffle_epi32(brick, 0x55);
-      bz = _mm_shuffle_epi32(brick, 0xaa);
+      const auto axis = [](__m128i cell, __m128i lo) {
+        return _mm_srai_epi32(_mm_sub_epi32(cell, lo), MinMaxOctree::kBrickShift);
+      };
+      const __m128i w = _mm_add_epi32(axis(c.y, lo_y), mul32(axis(c.z, lo_z), bricks_y));
+      _mm_store_si128(reinterpret_cast<__m128i*>(brick),
+                      _mm_add_epi32(axis(c.x, lo_x), mul32(w, bricks_x)));
+      unsigned open = 0;
+      for (int b = 0; b < 4; ++b) open |= static_cast<unsigned>(skip[brick[b]] == 0) << b;
+      keep &= open;
     }
-    // The samples up to the next brick: their flag is this one's.
-    for (;;) {
-      const __m128i kj = _mm_add_epi32(_mm_set1_epi32(static_cast<std::int32_t>(k)), lane);
-      const __m128i past = _mm_cmpgt_epi32(kj, k_hi4);
-      // Past the run's end the last sample is read again (a read outside the run could fall
-      // outside the block), never accumulated.
-      const __m128i kc = _mm_or_si128(_mm_and_si128(past, k_hi4), _mm_andnot_si128(past, kj));
-      const __m128 t = _mm_add_ps(t0s, _mm_mul_ps(_mm_cvtepi32_ps(kc), dts));
-      const CellSampler::Cells4 c =
-          sampler_.locate4(_mm_add_ps(ox, _mm_mul_ps(t, dx)), _mm_add_ps(oy, _mm_mul_ps(t, dy)),
-                           _mm_add_ps(oz, _mm_mul_ps(t, dz)));
-      __m128i keep = _mm_andnot_si128(past, _mm_set1_epi32(-1));
-      if (skipping) {
-        const auto same = [&](__m128i cell, int lo, __m128i b) {
-          return _mm_cmpeq_epi32(
-              _mm_srai_epi32(_mm_sub_epi32(cell, _mm_set1_epi32(lo)), MinMaxOctree::kBrickShift),
-              b);
-        };
-        keep = _mm_and_si128(
-            keep, _mm_and_si128(same(c.x, lo_.x, bx),
-                                _mm_and_si128(same(c.y, lo_.y, by), same(c.z, lo_.z, bz))));
-      }
-      // The leading samples that belong here; none when sample k is in another brick already.
-      const int m = __builtin_ctz(~static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(keep))));
-      if (m == 0) break;
+    // The leading samples to accumulate.
+    const int m = __builtin_ctz(~keep);
+    bool done = false;
+    if (m > 0) {
       // StepTable::lookup of each lane's value: the clamped table position, then the entries.
       __m128 x = _mm_mul_ps(_mm_sub_ps(sampler_.read4(c), t_lo), t_scale);
       x = _mm_min_ps(t_last, _mm_max_ps(_mm_setzero_ps(), x));  // StepTable::entry's clamp
@@ -489,11 +474,12 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
       }
       taken += static_cast<std::uint64_t>(j);
       k += j;
-      if (done || k > k_hi) {
-        done = true;
-        break;
-      }
-      if (m < 4) break;  // sample k is in another brick
+    }
+    if (done || k > k_hi) break;
+    if (m < 4) {
+      // Sample k is in a brick that cannot contribute.
+      k = skip_end(r, k, k_hi, skip[brick[m]]);
+      if (k > k_hi) break;
     }
   }
   stats.samples += taken;
