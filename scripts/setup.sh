@@ -9,7 +9,8 @@ shift || true
 packages=(cmake ninja-build g++ pkg-config python3
           libopenmpi-dev openmpi-bin
           libopenexr-dev libglm-dev libcli11-dev nlohmann-json3-dev
-          libgtest-dev libbenchmark-dev libpng-dev zlib1g-dev)
+          libgtest-dev libbenchmark-dev libpng-dev zlib1g-dev
+          clang libclang-rt-14-dev)  # clang and its runtimes: the libFuzzer build (test.sh)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

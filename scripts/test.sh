@@ -1,12 +1,74 @@
 #!/usr/bin/env bash
-# Builds deltacast with warnings as errors and runs every test (unit and MPI) through ctest.
-# Usage: scripts/test.sh [ctest args...]
+# Builds deltacast and runs its tests through ctest.
+# Usage: scripts/test.sh [--sanitize] [--fuzz] [--all] [ctest args...]
+#   (no flag)   build-test: warnings as errors; every test (unit, MPI, the fuzz corpora replayed),
+#               then the short fuzz run below (what CI runs: about 4 min CPU on 2 cores)
+#   --sanitize  build-asan: address + undefined-behaviour sanitizers (RelWithDebInfo); every test,
+#               MPI tests included; LeakSanitizer on for every test but those labelled mpi
+#   --fuzz      build-fuzz: clang + libFuzzer + sanitizers; each fuzz target for
+#               DELTACAST_FUZZ_SECONDS (default 5) from its corpus (scripts/fuzz.sh runs longer)
+#   --all       the normal suite, then --sanitize, then --fuzz
+# Flags combine (--sanitize --fuzz runs both); ctest args go to every suite that runs.
+# The sanitizer suite is not in the default run: its build alone is about 7.5 min of CPU, and
+# --all measured 17m43s wall (15m55s CPU) on this 2-core machine, over CI's ~12 min budget.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-build="$here/build-test"
-"$here/scripts/setup.sh" "$build" -DDELTACAST_WERROR=ON
+
+normal=0 sanitize=0 fuzz=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --sanitize) sanitize=1 ;;
+    --fuzz) fuzz=1 ;;
+    --all) normal=1 sanitize=1 fuzz=1 ;;
+    *) break ;;
+  esac
+  shift
+done
+[ $sanitize -eq 0 ] && [ $fuzz -eq 0 ] && normal=1 fuzz=1
+
 export OMPI_MCA_rmaps_base_oversubscribe=1
 if [ "$(id -u)" -eq 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 fi
-ctest --test-dir "$build" --output-on-failure -j 2 "$@"
+
+# halt_on_error: a report fails the test instead of scrolling by.
+asan_options=halt_on_error=1:detect_stack_use_after_return=1:check_initialization_order=1
+sanitizer_env() {
+  export ASAN_OPTIONS=detect_leaks=1:$asan_options
+  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+}
+# Open MPI leaks allocations of its own at exit (from components it has dlclose'd by then, so the
+# stacks end in "<unknown module>" after a frame or two and no suppression by library name can
+# match them). Processes that call MPI_Init therefore run without LeakSanitizer; every other test,
+# all of deltacast's libraries through the unit tests, keeps it.
+mpi_sanitizer_env() {
+  sanitizer_env
+  export ASAN_OPTIONS=detect_leaks=0:$asan_options
+}
+
+if [ $normal -eq 1 ]; then
+  build="$here/build-test"
+  "$here/scripts/setup.sh" "$build" -DDELTACAST_WERROR=ON
+  ctest --test-dir "$build" --output-on-failure -j 2 "$@"
+fi
+
+if [ $sanitize -eq 1 ]; then
+  build="$here/build-asan"
+  "$here/scripts/setup.sh" "$build" -DDELTACAST_WERROR=ON -DDELTACAST_SANITIZE=ON \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDELTACAST_BUILD_BENCH=OFF
+  (sanitizer_env && ctest --test-dir "$build" --output-on-failure -j 2 -LE mpi "$@")
+  (mpi_sanitizer_env && ctest --test-dir "$build" --output-on-failure -j 2 -L mpi "$@")
+fi
+
+if [ $fuzz -eq 1 ]; then
+  build="$here/build-fuzz"
+  if ! command -v clang++ > /dev/null; then
+    echo "deltacast test: the fuzz build needs clang (libFuzzer): apt-get install clang" >&2
+    exit 1
+  fi
+  CC=clang CXX=clang++ cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DDELTACAST_FUZZ=ON -DDELTACAST_BUILD_BENCH=OFF -DDELTACAST_FUZZ_SECONDS="${DELTACAST_FUZZ_SECONDS:-5}"
+  # Only the fuzz targets and their libraries: the rest of the tree is the sanitizer build's.
+  cmake --build "$build" -j "$(nproc)" --target deltacast_fuzz_targets
+  (sanitizer_env && ctest --test-dir "$build" --output-on-failure -j 2 -L fuzz "$@")
+fi
