@@ -5,32 +5,13 @@
 #include <sstream>
 
 #include "deltacast/check.h"
+#include "text_parse.h"
 
 namespace deltacast {
 
 namespace {
 
-bool parse_number(const std::string& text, float* out) {
-  if (text.empty()) return false;
-  std::size_t used = 0;
-  try {
-    *out = std::stof(text, &used);
-  } catch (const std::exception&) {
-    return false;
-  }
-  return used == text.size() && std::isfinite(*out);
-}
-
-bool parse_triple(const std::string& text, glm::vec3* out) {
-  std::istringstream in(text);
-  std::string part;
-  int n = 0;
-  while (std::getline(in, part, ',')) {
-    if (n == 3 || !parse_number(part, &(*out)[n])) return false;
-    ++n;
-  }
-  return n == 3 && text.back() != ',';
-}
+using detail::parse_float;
 
 glm::vec3 hermite(const glm::vec3& p0, const glm::vec3& m0, const glm::vec3& p1,
                   const glm::vec3& m1, float h, float s) {
@@ -64,9 +45,9 @@ CameraPath parse_camera_path(const std::string& text, const std::string& source_
     if (f.empty()) continue;
     const std::string where = source_name + " line " + std::to_string(number) + ": ";
     CameraKey k;
-    if (f.size() != 5 || !parse_number(f[0], &k.time) || !parse_triple(f[1], &k.eye) ||
-        !parse_triple(f[2], &k.look_at) || !parse_triple(f[3], &k.up) ||
-        !parse_number(f[4], &k.fovy_deg)) {
+    if (f.size() != 5 || !parse_float(f[0], &k.time) || !detail::parse_float3(f[1], &k.eye) ||
+        !detail::parse_float3(f[2], &k.look_at) || !detail::parse_float3(f[3], &k.up) ||
+        !parse_float(f[4], &k.fovy_deg)) {
       throw UserError(where + "'" + line + "' is not a key: give " + format);
     }
     if (!(k.fovy_deg > 0.0f && k.fovy_deg < 180.0f)) {

@@ -17,49 +17,19 @@
 #include "deltacast/tf_presets.h"
 #include "deltacast/volume_source.h"
 #include "deltacast/volume_spec.h"
+#include "text_parse.h"
 
 namespace deltacast {
 
 namespace {
 
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream in(text);
-  while (std::getline(in, part, sep)) parts.push_back(part);
-  if (!text.empty() && text.back() == sep) parts.emplace_back();
-  return parts;
-}
-
-bool parse_float(const std::string& text, float* out) {
-  if (text.empty()) return false;
-  std::size_t used = 0;
-  try {
-    *out = std::stof(text, &used);
-  } catch (const std::exception&) {
-    return false;
-  }
-  return used == text.size() && std::isfinite(*out);
-}
-
-bool parse_int(const std::string& text, int* out) {
-  if (text.empty()) return false;
-  std::size_t used = 0;
-  try {
-    *out = std::stoi(text, &used);
-  } catch (const std::exception&) {
-    return false;
-  }
-  return used == text.size();
-}
+using detail::parse_float;
+using detail::parse_int;
+using detail::split;
 
 glm::vec3 parse_vec3(const std::string& text, const std::string& option) {
-  const auto parts = split(text, ',');
   glm::vec3 v(0.0f);
-  if (parts.size() == 3 && parse_float(parts[0], &v.x) && parse_float(parts[1], &v.y) &&
-      parse_float(parts[2], &v.z)) {
-    return v;
-  }
+  if (detail::parse_float3(text, &v)) return v;
   throw UserError(option + " " + text + " is not three numbers: give X,Y,Z such as 0.5,0.5,3");
 }
 
