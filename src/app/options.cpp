@@ -140,7 +140,8 @@ ParseResult parse_options(int argc, const char* const* argv) {
 
   app.add_option("--volume", o.volume,
                  "gaussian | gaussian:SIZE | gaussian:XxYxZ (the paper's analytic test data, "
-                 "SIZE^3 or X*Y*Z voxels over the unit cube)")
+                 "SIZE^3 or X*Y*Z voxels over the unit cube) | FILE.nrrd | FILE.nhdr | FILE.raw "
+                 "(with --dims and --type)")
       ->capture_default_str();
   std::string raw_dims, raw_type, raw_endian, raw_spacing, raw_skip, tf_range;
   app.add_option("--dims", raw_dims, "raw files: voxels X,Y,Z");
