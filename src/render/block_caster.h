@@ -283,6 +283,12 @@ class BlockCaster {
   __m128i brick_lanes(__m128i cell) const {
     return _mm_srai_epi32(_mm_sub_epi32(cell, lo4_), MinMaxOctree::kBrickShift);
   }
+  std::size_t brick_index(__m128i brick) const {
+    const int bx = _mm_cvtsi128_si32(brick);
+    const int by = _mm_cvtsi128_si32(_mm_shuffle_epi32(brick, 0x55));
+    const int bz = _mm_cvtsi128_si32(_mm_shuffle_epi32(brick, 0xaa));
+    return static_cast<std::size_t>(bx + bricks_x_ * (by + bricks_y_ * bz));
+  }
   std::uint8_t brick_flag(__m128i brick) const {
     const int bx = _mm_cvtsi128_si32(brick);
     const int by = _mm_cvtsi128_si32(_mm_shuffle_epi32(brick, 0x55));
@@ -314,6 +320,7 @@ class BlockCaster {
   CellSampler sampler_;
   glm::vec3 box_lo_{0.0f}, box_hi_{0.0f};  // owned, half-open, index space
   float dt_ = 0.0f;
+  float inv_dt_ = 0.0f;  // 1 / dt_, for estimates only
   StepTable table_;
 
   const MinMaxOctree* octree_ = nullptr;
@@ -326,7 +333,8 @@ class BlockCaster {
   glm::ivec3 lo_{0};                 // the octree's (and the block's) voxel box lo
   glm::ivec3 cap_{0};                // the highest cell along each axis, max(dims - 2, 0)
 #if defined(__SSE2__)
-  __m128i lo4_ = _mm_setzero_si128();  // lo_, lane 3 zero
+  __m128i lo4_ = _mm_setzero_si128();    // lo_, lane 3 zero
+  __m128i cap4i_ = _mm_setzero_si128();  // cap_, lane 3 zero
 #endif
 };
 

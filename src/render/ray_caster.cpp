@@ -131,6 +131,7 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
   box_lo_ = glm::vec3(owned.lo) - 0.5f;
   box_hi_ = glm::vec3(owned.hi) - 0.5f;
   dt_ = step_world(voxels.grid(), settings);
+  inv_dt_ = 1.0f / dt_;
   if (settings.mode == RenderMode::Dvr) {
     table_ = StepTable(settings.tf, dt_, opacity_unit_world(voxels.grid(), settings));
   }
@@ -142,6 +143,9 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
   lo4_ = _mm_setr_epi32(lo_.x, lo_.y, lo_.z, 0);
 #endif
   cap_ = glm::max(voxels.grid().dims - 2, glm::ivec3(0));
+#if defined(__SSE2__)
+  cap4i_ = _mm_setr_epi32(cap_.x, cap_.y, cap_.z, 0);
+#endif
   for (int level = 0; level < octree_->levels(); ++level) {
     counts_.push_back(octree_->node_counts(level));
     offsets_.push_back(octree_->node_offset(level, glm::ivec3(0)));
@@ -194,6 +198,75 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
 // from k to the cell is monotone), so the samples of one node form a run of k. The run's end is
 // estimated from where the ray leaves the node and then checked against the computed positions;
 // an estimate that falls short only costs another step.
+#if defined(__SSE2__)
+// The node's exit along the three axes at once, in lanes 0-2 (lane 3 never valid), and the
+// sample estimate by a multiply with 1 / dt: both only estimates, which the checks make exact.
+std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64_t k_end,
+                                   std::uint8_t flag) const {
+  const __m128 o = _mm_load_ps(r.origin4), d = _mm_load_ps(r.dir4);
+  const float t0 = r.t0, dt = dt_;
+  // Sample j's position, computed as locate(r, j) does.
+  const auto at = [&](std::int64_t j) {
+    return _mm_add_ps(o, _mm_mul_ps(_mm_set1_ps(t0 + static_cast<float>(j) * dt), d));
+  };
+  const __m128 inv = _mm_setr_ps(r.inv_u_dir.x, r.inv_u_dir.y, r.inv_u_dir.z, 0.0f);
+  const __m128i up = _mm_castps_si128(_mm_cmpgt_ps(d, _mm_setzero_ps()));
+  const __m128i down = _mm_castps_si128(_mm_cmplt_ps(d, _mm_setzero_ps()));
+  const __m128i up_one = _mm_srli_epi32(up, 31);
+  const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  __m128i cell;
+  __m128 frac;
+  sampler_.locate_lanes(at(k), &cell, &frac);
+  assert(skip_[brick_index(brick_lanes(cell))] == flag);
+  for (;;) {
+    const __m128i shift =
+        _mm_cvtsi32_si128(MinMaxOctree::kBrickShift + skip_level_[brick_index(brick_lanes(cell))]);
+    const __m128i node = _mm_sra_epi32(_mm_sub_epi32(cell, lo4_), shift);
+    // The face the ray leaves by per axis: the node's upper face moving up (an exit only below
+    // the last cell), its lower face moving down (only above cell 0).
+    const __m128i face = _mm_add_epi32(lo4_, _mm_sll_epi32(_mm_add_epi32(node, up_one), shift));
+    const __m128 valid = _mm_castsi128_ps(
+        _mm_or_si128(_mm_andnot_si128(_mm_cmpgt_epi32(face, cap4i_), up),
+                     _mm_and_si128(_mm_cmpgt_epi32(face, _mm_setzero_si128()), down)));
+    const __m128 te = _mm_mul_ps(_mm_sub_ps(_mm_cvtepi32_ps(face), o), inv);
+    __m128 t = _mm_or_ps(_mm_and_ps(valid, te), _mm_andnot_ps(valid, inf));
+    t = _mm_min_ps(t, _mm_shuffle_ps(t, t, _MM_SHUFFLE(1, 0, 3, 2)));
+    t = _mm_min_ps(t, _mm_shuffle_ps(t, t, _MM_SHUFFLE(2, 3, 0, 1)));
+    const float x = (_mm_cvtss_f32(t) - t0) * inv_dt_;
+    // At least k + 1; NaN or beyond k_end gives k_end + 1, which the check below corrects.
+    std::int64_t m = k_end + 1;
+    if (x < static_cast<float>(k_end)) {
+      m = x > static_cast<float>(k) ? static_cast<std::int64_t>(x) + 1 : k + 1;
+    }
+    const auto in_node = [&](std::int64_t j) {
+      __m128i c;
+      __m128 f;
+      sampler_.locate_lanes(at(j), &c, &f);
+      const __m128i n = _mm_sra_epi32(_mm_sub_epi32(c, lo4_), shift);
+      return _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(n, node))) == 0xf;
+    };
+    if (m - 1 > k && !in_node(m - 1)) {
+      // The estimate overshot by rounding, mostly by one sample: find the run's last sample,
+      // k <= last < m - 1.
+      std::int64_t in = k, out = m - 1;
+      if (out - 1 > in && in_node(out - 1)) {
+        in = out - 1;
+      } else {
+        if (out - 1 > in) out = out - 1;
+        while (out - in > 1) {
+          const std::int64_t mid = in + (out - in) / 2;
+          (in_node(mid) ? in : out) = mid;
+        }
+      }
+      m = in + 1;
+    }
+    if (m > k_end) return m;
+    k = m;
+    sampler_.locate_lanes(at(k), &cell, &frac);
+    if (skip_[brick_index(brick_lanes(cell))] != flag) return k;
+  }
+}
+#else
 std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64_t k_end,
                                    std::uint8_t flag) const {
   CellSampler::Cell cell = locate(r, k);
@@ -245,6 +318,7 @@ std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64
     if (brick_flag(cell) != flag) return k;
   }
 }
+#endif
 
 Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats) const {
   RaySetup r;
