@@ -217,10 +217,10 @@ std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64
   __m128i cell;
   __m128 frac;
   sampler_.locate_lanes(at(k), &cell, &frac);
-  assert(skip_[brick_index(brick_lanes(cell))] == flag);
+  std::size_t brick = brick_index(brick_lanes(cell));
+  assert(skip_[brick] == flag);
   for (;;) {
-    const __m128i shift =
-        _mm_cvtsi32_si128(MinMaxOctree::kBrickShift + skip_level_[brick_index(brick_lanes(cell))]);
+    const __m128i shift = _mm_cvtsi32_si128(MinMaxOctree::kBrickShift + skip_level_[brick]);
     const __m128i node = _mm_sra_epi32(_mm_sub_epi32(cell, lo4_), shift);
     // The face the ray leaves by per axis: the node's upper face moving up (an exit only below
     // the last cell), its lower face moving down (only above cell 0).
@@ -263,7 +263,8 @@ std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64
     if (m > k_end) return m;
     k = m;
     sampler_.locate_lanes(at(k), &cell, &frac);
-    if (skip_[brick_index(brick_lanes(cell))] != flag) return k;
+    brick = brick_index(brick_lanes(cell));
+    if (skip_[brick] != flag) return k;
   }
 }
 #else
