@@ -17,6 +17,13 @@ namespace deltacast {
 // ties broken by the smallest sum of squares), ordered bx >= by >= bz. For a prime n: (n, 1, 1).
 glm::ivec3 near_cubic_factorization(int n);
 
+// The block counts a run uses when the user gives no --blocks: of all bx*by*bz == n that put at
+// most dims[a] blocks along each axis, the one whose blocks are most nearly cubic in voxels (the
+// smallest ratio of the longest to the shortest block extent, dims[a] / counts[a]), ties broken by
+// the smallest sum of squared counts and then the larger count first along x, y, z. For a cube this
+// is near_cubic_factorization(n). When no factorization fits, near_cubic_factorization(n).
+glm::ivec3 default_block_counts(const glm::ivec3& dims, int n);
+
 // Voxel range [lo, hi) of block index i along an axis of `dim` voxels cut into `count` blocks:
 // the first (dim % count) blocks get one voxel more.
 int block_begin(int dim, int count, int i);

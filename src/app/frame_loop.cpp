@@ -114,7 +114,8 @@ bool use_measured_network(const Options& o, int ranks) {
 RankScene build_scene(const Options& options, int rank, int ranks) {
   RankScene s;
   s.grid = options.grid;
-  s.blocks = make_block_grid(s.grid.dims, options.blocks.value_or(near_cubic_factorization(ranks)));
+  s.blocks = make_block_grid(s.grid.dims,
+                             options.blocks.value_or(default_block_counts(s.grid.dims, ranks)));
   s.owned = s.blocks.owned(rank);
   if (!options.redistribution_only) {
     const auto source =

@@ -504,7 +504,7 @@ void validate_for_ranks(const Options& o, int ranks) {
   if (o.blocks) {
     (void)make_block_grid(o.dims, *o.blocks);
   } else {
-    const glm::ivec3 b = near_cubic_factorization(ranks);
+    const glm::ivec3 b = default_block_counts(o.dims, ranks);
     try {
       (void)make_block_grid(o.dims, b);
     } catch (const UserError&) {

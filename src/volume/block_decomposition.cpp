@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "deltacast/check.h"
 
@@ -59,6 +60,37 @@ glm::ivec3 near_cubic_factorization(int n) {
     }
   }
   return best;
+}
+
+glm::ivec3 default_block_counts(const glm::ivec3& dims, int n) {
+  DELTACAST_CHECK_GE(n, 1);
+  glm::ivec3 best(0);
+  double best_ratio = 0.0;
+  std::int64_t best_sum_sq = 0;
+  for (int a = 1; a <= n; ++a) {
+    if (n % a != 0 || a > dims.x) continue;
+    for (int b = 1; b <= n / a; ++b) {
+      if ((n / a) % b != 0 || b > dims.y) continue;
+      const int c = n / a / b;
+      if (c > dims.z) continue;
+      const glm::ivec3 f(a, b, c);
+      const glm::dvec3 extent = glm::dvec3(dims) / glm::dvec3(f);
+      const double ratio =
+          std::max({extent.x, extent.y, extent.z}) / std::min({extent.x, extent.y, extent.z});
+      const std::int64_t sum_sq = std::int64_t{a} * a + std::int64_t{b} * b + std::int64_t{c} * c;
+      const bool better =
+          best.x == 0 || ratio < best_ratio ||
+          (ratio == best_ratio &&
+           (sum_sq < best_sum_sq ||
+            (sum_sq == best_sum_sq && std::tie(f.x, f.y, f.z) > std::tie(best.x, best.y, best.z))));
+      if (better) {
+        best = f;
+        best_ratio = ratio;
+        best_sum_sq = sum_sq;
+      }
+    }
+  }
+  return best.x == 0 ? near_cubic_factorization(n) : best;
 }
 
 int block_begin(int dim, int count, int i) {

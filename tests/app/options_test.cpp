@@ -516,9 +516,12 @@ TEST(ValidateForRanks, RefusesImpossibleDecompositions) {
   // Enough voxels in all, but not along the axis the blocks cut.
   expect_mentions(validate_error({"--volume", "gaussian:1x4x4", "--blocks", "2,1,1"}, 2),
                   {"--blocks", "2,1,1", "x"});
-  // The same from the default decomposition, which the user did not write.
-  expect_mentions(validate_error({"--volume", "gaussian:1x1x4"}, 4),
-                  {"--volume", "gaussian:1x1x4", "--blocks", "4 ranks"});
+  // The same from the default decomposition, which the user did not write: 7 ranks fit the 8
+  // voxels of a 2x2x2 volume in number, but 7 blocks fit along no axis.
+  expect_mentions(validate_error({"--volume", "gaussian:2x2x2"}, 7),
+                  {"--volume", "gaussian:2x2x2", "--blocks", "7 ranks"});
+  // The default decomposition follows the volume's shape: 4 ranks cut a 1x1x4 volume along z.
+  EXPECT_NO_THROW(validate_for_ranks(parse_ok({"--volume", "gaussian:1x1x4"}), 4));
 }
 
 TEST(ValidateForRanks, RefusesMeshesThatCannotHoldTheRanks) {

@@ -174,5 +174,38 @@ TEST(MakeBlockGrid, RefusesImpossibleDecompositions) {
   EXPECT_NO_THROW(make_block_grid({8, 8, 8}, {8, 8, 8}));
 }
 
+TEST(DefaultBlockCounts, CubesGetTheNearCubicFactorization) {
+  for (int n = 1; n <= 216; ++n) {
+    EXPECT_EQ(default_block_counts(glm::ivec3(256), n), near_cubic_factorization(n)) << n;
+  }
+}
+
+TEST(DefaultBlockCounts, FollowsTheVolumesShape) {
+  EXPECT_EQ(default_block_counts({1, 1, 2}, 2), glm::ivec3(1, 1, 2));
+  EXPECT_EQ(default_block_counts({512, 512, 64}, 8), glm::ivec3(4, 2, 1));
+  EXPECT_EQ(default_block_counts({64, 256, 64}, 4), glm::ivec3(1, 4, 1));
+  EXPECT_EQ(default_block_counts({37, 29, 23}, 8), glm::ivec3(2, 2, 2));
+  // Nothing fits: the near-cubic factorization, which make_block_grid then refuses.
+  EXPECT_EQ(default_block_counts({1, 1, 2}, 3), near_cubic_factorization(3));
+}
+
+TEST(DefaultBlockCounts, AlwaysAFactorizationThatFitsWhenOneExists) {
+  for (const glm::ivec3 dims :
+       {glm::ivec3(3, 50, 7), glm::ivec3(100, 2, 1), glm::ivec3(5, 5, 40)}) {
+    for (int n = 1; n <= 216; ++n) {
+      const glm::ivec3 f = default_block_counts(dims, n);
+      EXPECT_EQ(f.x * f.y * f.z, n);
+      bool any_fits = false;
+      for (int a = 1; a <= n; ++a)
+        for (int b = 1; b <= n; ++b)
+          if (n % (a * b) == 0 && a <= dims.x && b <= dims.y && n / (a * b) <= dims.z)
+            any_fits = true;
+      if (any_fits) {
+        EXPECT_TRUE(f.x <= dims.x && f.y <= dims.y && f.z <= dims.z) << n;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace deltacast
