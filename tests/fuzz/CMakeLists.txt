@@ -10,9 +10,10 @@ set(fuzz_libs_nrrd_header deltacast::volume)
 set(fuzz_libs_transfer_function deltacast::render)
 set(fuzz_libs_gaussian_sources deltacast::volume)
 set(fuzz_libs_wire_format deltacast::composite)
+set(fuzz_libs_camera_path deltacast::app)
 
 add_custom_target(deltacast_fuzz_targets)
-foreach(target IN ITEMS nrrd_header transfer_function gaussian_sources wire_format)
+foreach(target IN ITEMS nrrd_header transfer_function gaussian_sources wire_format camera_path)
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
 
   add_executable(${target}_replay ${target}_fuzz.cpp replay_main.cpp)
