@@ -49,12 +49,14 @@ void remove_created_folders(std::vector<std::filesystem::path> folders) {
 
 // Checks every rank can make before any work: the options, the decomposition, the output paths.
 // Returns the parsed options, or an exit code when the run should end here.
-int prepare(deltacast::Communicator& comm, int argc, char** argv, deltacast::Options* options) {
+// `created` receives the output folders made here (rank 0), for a run that fails later to remove.
+int prepare(deltacast::Communicator& comm, int argc, char** argv, deltacast::Options* options,
+            std::vector<std::filesystem::path>* created_folders) {
   using namespace deltacast;
   bool ok = true;
   bool exit_now = false;
   std::string message;
-  std::vector<std::filesystem::path> created;
+  std::vector<std::filesystem::path>& created = *created_folders;
   try {
     ParseResult parsed = parse_options(argc, argv);
     exit_now = parsed.exit_now;
@@ -85,7 +87,7 @@ int prepare(deltacast::Communicator& comm, int argc, char** argv, deltacast::Opt
   std::byte root_ok{static_cast<unsigned char>(ok ? 1 : 0)};
   comm.broadcast(std::span<std::byte>(&root_ok, 1), kRoot);
   if (!comm.all_agree(ok)) {
-    remove_created_folders(std::move(created));
+    remove_created_folders(created);
     if (!ok && (comm.rank() == kRoot || root_ok == std::byte{1})) {
       print_error(message);
     }
@@ -111,13 +113,16 @@ int main(int argc, char** argv) {
       comm = deltacast::make_fault_injecting_communicator(std::move(comm), *plan);
     }
     deltacast::Options options;
-    code = prepare(*comm, argc, argv, &options);
+    std::vector<std::filesystem::path> created;
+    code = prepare(*comm, argc, argv, &options, &created);
     if (code < 0) {
       try {
         deltacast::run_frames(*comm, options, std::cout);
         code = 0;
       } catch (const deltacast::AgreedUserError& e) {
-        // Every rank has it (bad data found while reading blocks): one line, a clean exit.
+        // Every rank has it (bad data found while reading blocks): one line, a clean exit, and
+        // the output folders made for this run taken away again.
+        remove_created_folders(created);
         if (comm->rank() == deltacast::kRoot) print_error(e.what());
         code = 2;
       }

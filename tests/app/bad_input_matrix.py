@@ -56,7 +56,52 @@ class Case:
         return out + [fill(a) for a in self.extra]
 
 
-BAD_CASES = [
+def _float32s(values):
+    import struct
+    return struct.pack("<%df" % len(values), *values)
+
+
+def _gzip(data):
+    import gzip
+    return gzip.compress(data, mtime=0)
+
+
+_NAN_VOLUME = _float32s([0.5] * 63 + [float("nan")])
+# Values that do not compress away, so that half of the stream is really missing.
+_TRUNCATED_GZIP = _gzip(_float32s([((i * 7919) % 1009) / 1009.0 for i in range(64)]))
+_TRUNCATED_GZIP = _TRUNCATED_GZIP[: len(_TRUNCATED_GZIP) // 2]
+_NRRD_HEADER = "NRRD0004\ntype: float\ndimension: 3\nsizes: 4 4 4\nendian: little\nencoding: {enc}\n\n"
+# The malformed files of the I/O issue, each a volume every rank opens and reads its block of.
+FILE_CASES = [
+    Case("volume_file_missing", replace={"--volume": "{inputs}/none.raw"},
+         extra=["--dims", "4,4,4", "--type", "uint8"], expect=["none.raw"]),
+    Case("raw_size_not_dims_times_type", replace={"--volume": "{inputs}/short.raw"},
+         extra=["--dims", "4,4,4", "--type", "uint16"], files={"short.raw": b"\0" * 100},
+         expect=["short.raw", "128"]),
+    Case("raw_dims_zero", replace={"--volume": "{inputs}/v.raw"},
+         extra=["--dims", "0,4,4", "--type", "uint8"], files={"v.raw": b"\0" * 64},
+         expect=["--dims", "0,4,4"]),
+    Case("raw_without_type", replace={"--volume": "{inputs}/v.raw"}, extra=["--dims", "4,4,4"],
+         files={"v.raw": b"\0" * 64}, expect=["--type"]),
+    Case("raw_nan_value", replace={"--volume": "{inputs}/nan.raw"},
+         extra=["--dims", "4,4,4", "--type", "float32"], files={"nan.raw": _NAN_VOLUME},
+         expect=["nan.raw", "NaN"]),
+    Case("nrrd_unknown_type", replace={"--volume": "{inputs}/bad.nrrd"},
+         files={"bad.nrrd": _NRRD_HEADER.replace("float", "complex").format(enc="raw").encode()
+                + b"\0" * 256},
+         expect=["bad.nrrd", "complex"]),
+    Case("nrrd_claims_more_data", replace={"--volume": "{inputs}/big.nrrd"},
+         files={"big.nrrd": _NRRD_HEADER.format(enc="raw").encode() + b"\0" * 100},
+         expect=["big.nrrd"]),
+    Case("nrrd_truncated_gzip", replace={"--volume": "{inputs}/cut.nrrd"},
+         files={"cut.nrrd": _NRRD_HEADER.format(enc="gzip").encode() + _TRUNCATED_GZIP},
+         expect=["cut.nrrd"]),
+    Case("sources_with_a_file_volume", replace={"--volume": "{inputs}/v.raw"},
+         extra=["--dims", "4,4,4", "--type", "uint8", "--sources", "{inputs}/s.json"],
+         files={"v.raw": b"\0" * 64, "s.json": '{"points": []}'}, expect=["--sources"]),
+]
+
+BAD_CASES = FILE_CASES + [
     Case("unknown_option", ["--bogus"], expect=["--bogus"]),
     Case("missing_value", ["--region"], expect=["--region"]),
     Case("blocks_product", ["--blocks", "3,1,1"], expect=["--blocks 3,1,1"]),
@@ -140,7 +185,7 @@ def run(launcher, exe, case, ranks, root):
             os.makedirs(path)
             os.chmod(path, stat.S_IRUSR | stat.S_IXUSR)
         else:
-            with open(path, "w") as f:
+            with open(path, "wb" if isinstance(text, bytes) else "w") as f:
                 f.write(text)
     cmd = ["timeout", str(CASE_TIMEOUT_S)] + launcher + ["--tag-output", exe]
     cmd += case.args(ranks, work, inputs)
