@@ -79,6 +79,12 @@ std::string str(float v) {
   return s.str();
 }
 
+std::string str(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
 std::string str(const glm::vec3& v) {
   std::ostringstream s;
   s << v.x << "," << v.y << "," << v.z;
@@ -405,12 +411,10 @@ ParseResult parse_options(int argc, const char* const* argv) {
   o.exchange = naming_option("--exchange", [&] { return parse_exchange_method(exchange); });
   o.topology = parse_topology(topology);
   require(o.machine.link_bytes_per_s > 0.0 && std::isfinite(o.machine.link_bytes_per_s),
-          "--link-mbps", std::to_string(o.machine.link_bytes_per_s / 1e6),
-          "give a positive bandwidth");
-  require(o.machine.hop_latency_s >= 0.0, "--hop-latency-us",
-          std::to_string(o.machine.hop_latency_s * 1e6), "give a latency >= 0");
-  require(o.machine.message_overhead_s >= 0.0, "--message-overhead-us",
-          std::to_string(o.machine.message_overhead_s * 1e6), "give an overhead >= 0");
+          "--link-mbps", str(link_mbps), "give a positive bandwidth");
+  require(o.machine.hop_latency_s >= 0.0, "--hop-latency-us", str(hop_us), "give a latency >= 0");
+  require(o.machine.message_overhead_s >= 0.0, "--message-overhead-us", str(overhead_us),
+          "give an overhead >= 0");
 
   if (!o.camera_path_file.empty()) {
     for (const char* option : {"--eye", "--look-at", "--up", "--fovy", "--orbit", "--ortho"}) {

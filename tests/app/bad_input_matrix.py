@@ -101,7 +101,17 @@ FILE_CASES = [
          files={"v.raw": b"\0" * 64, "s.json": '{"points": []}'}, expect=["--sources"]),
 ]
 
-BAD_CASES = FILE_CASES + [
+# Every remaining option given a value out of range or unknown: one line naming the option.
+OPTION_CASES = [Case("option" + opt.replace("-", "_"), [opt, value], expect=[opt]) for opt, value in [
+    ("--step", "0"), ("--threads", "0"), ("--wire", "rgb565"), ("--octree", "maybe"),
+    ("--adaptive", "yes"), ("--adaptive-lattice", "3"), ("--adaptive-tolerance", "-1"),
+    ("--frames", "0"), ("--exr-type", "int"), ("--network-time", "later"),
+    ("--topology", "ring"), ("--link-mbps", "0"), ("--surface-opacity", "0"),
+    ("--surface-colour", "2,0,0"), ("--tf-range", "1,0"), ("--ortho", "-1"), ("--assign", "spiral"),
+    ("--exchange", "smoke-signals"), ("--shininess", "0"), ("--opacity-unit", "0"),
+    ("--hop-latency-us", "-1")]]
+
+BAD_CASES = FILE_CASES + OPTION_CASES + [
     Case("unknown_option", ["--bogus"], expect=["--bogus"]),
     Case("missing_value", ["--region"], expect=["--region"]),
     Case("blocks_product", ["--blocks", "3,1,1"], expect=["--blocks 3,1,1"]),
