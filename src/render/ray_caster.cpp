@@ -189,6 +189,29 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
   skip_level_ = std::move(up);
 }
 
+namespace {
+
+// The end of the run of samples from k that lie in one node (in_node), from an estimate m > k that
+// may overshoot by rounding, mostly by one sample: then the run's last sample is searched for in
+// [k, m - 1). An estimate that falls short is left as it is (it only costs the caller a step).
+template <class InNode>
+std::int64_t corrected_run_end(std::int64_t k, std::int64_t m, const InNode& in_node) {
+  if (!(m - 1 > k && !in_node(m - 1))) return m;
+  std::int64_t in = k, out = m - 1;
+  if (out - 1 > in && in_node(out - 1)) {
+    in = out - 1;
+  } else {
+    if (out - 1 > in) out = out - 1;
+    while (out - in > 1) {
+      const std::int64_t mid = in + (out - in) / 2;
+      (in_node(mid) ? in : out) = mid;
+    }
+  }
+  return in + 1;
+}
+
+}  // namespace
+
 // The first sample from k on whose brick's flag is not `flag` (k_end + 1 if none), where sample k's
 // brick has that flag: the callers skip exactly such samples, since a flag other than 0 says the
 // same (transparent, or all on the previous sample's side of the isovalue) everywhere.
@@ -245,21 +268,7 @@ std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64
       const __m128i n = _mm_sra_epi32(_mm_sub_epi32(c, lo4_), shift);
       return _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(n, node))) == 0xf;
     };
-    if (m - 1 > k && !in_node(m - 1)) {
-      // The estimate overshot by rounding, mostly by one sample: find the run's last sample,
-      // k <= last < m - 1.
-      std::int64_t in = k, out = m - 1;
-      if (out - 1 > in && in_node(out - 1)) {
-        in = out - 1;
-      } else {
-        if (out - 1 > in) out = out - 1;
-        while (out - in > 1) {
-          const std::int64_t mid = in + (out - in) / 2;
-          (in_node(mid) ? in : out) = mid;
-        }
-      }
-      m = in + 1;
-    }
+    m = corrected_run_end(k, m, in_node);
     if (m > k_end) return m;
     k = m;
     sampler_.locate_lanes(at(k), &cell, &frac);
@@ -298,21 +307,7 @@ std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64
       return ((c.x - lo_.x) >> shift) == nx && ((c.y - lo_.y) >> shift) == ny &&
              ((c.z - lo_.z) >> shift) == nz;
     };
-    if (m - 1 > k && !in_node(m - 1)) {
-      // The estimate overshot by rounding, mostly by one sample: find the run's last sample,
-      // k <= last < m - 1.
-      std::int64_t in = k, out = m - 1;
-      if (out - 1 > in && in_node(out - 1)) {
-        in = out - 1;
-      } else {
-        if (out - 1 > in) out = out - 1;
-        while (out - in > 1) {
-          const std::int64_t mid = in + (out - in) / 2;
-          (in_node(mid) ? in : out) = mid;
-        }
-      }
-      m = in + 1;
-    }
+    m = corrected_run_end(k, m, in_node);
     if (m > k_end) return m;
     k = m;
     cell = locate(r, k);
