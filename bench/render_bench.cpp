@@ -6,8 +6,10 @@
 //   render_bench --table [--sizes 64,128,192,256] [--frames N] [--image PX] [--threads 1,2]
 //                        [--mode iso|dvr] [--accel none|art|octree|octree+art|oct+art+adaptive]
 //
-// Frame time is the wall time of render_block for the whole volume as one block (one rank),
-// with the octree built beforehand (its build time is printed once per size): the best of N
+// Frame time is the wall time of BlockRenderer::render for the whole volume as one block (one
+// rank), with the octree built beforehand (its build time is printed once per size) and the
+// renderer set up once per row (setup_ms: step table and node flags), as the program does for
+// a run: the best of N
 // frames, and their mean; cpu_ms is the best frame's process CPU time (all threads), the measure
 // to compare on a loaded machine. Samples per second counts samples taken (volume reads of owned
 // positions) per second of that best frame. The image column is a digest of the frame's pixels,
@@ -249,9 +251,9 @@ int run_table(int argc, char** argv) {
   std::printf(
       "# default view, perspective fovy 30, %dx%d, step %.2f voxel; best and mean of %d frames\n",
       px, px, static_cast<double>(step), frames);
-  std::printf("%5s %4s %-17s %3s %9s %9s %9s %12s %10s %9s %8s %8s\n", "size", "mode", "accel",
+  std::printf("%5s %4s %-17s %3s %9s %9s %9s %12s %10s %9s %8s %8s %8s\n", "size", "mode", "accel",
               "thr", "best_ms", "mean_ms", "cpu_ms", "samples", "Msamp/s", "ns/samp", "rays%",
-              "image");
+              "image", "setup_ms");
   for (int n : sizes) {
     const Scene& s = scene(n);
     std::printf("# %d^3: octree built in %.1f ms (%d levels)\n", n, s.octree_build_ms,
@@ -273,11 +275,14 @@ int run_table(int argc, char** argv) {
           double best = 1e300, total = 0.0, best_cpu = 1e300;
           RenderStats stats;
           std::uint32_t digest = 0;
+          const auto setup_start = std::chrono::steady_clock::now();
+          const BlockRenderer renderer(s.voxels, s.octree, s.all, settings);
+          const double setup_ms = ms_since(setup_start);
           for (int f = 0; f < frames; ++f) {
             stats = {};
             const double cpu_start = process_cpu_ms();
             const auto start = std::chrono::steady_clock::now();
-            const Image image = render_block(camera, s.voxels, s.octree, s.all, settings, &stats);
+            const Image image = renderer.render(camera, &stats);
             const double ms = ms_since(start);
             best_cpu = std::min(best_cpu, process_cpu_ms() - cpu_start);
             benchmark::DoNotOptimize(image.pixels().data());
@@ -286,12 +291,12 @@ int run_table(int argc, char** argv) {
             total += ms;
           }
           const double samples = static_cast<double>(stats.samples);
-          std::printf("%5d %4s %-17s %3d %9.2f %9.2f %9.2f %12.0f %10.1f %9.2f %8.1f %08x\n", n,
-                      mode_name, acc.name, threads, best, total / frames, best_cpu, samples,
+          std::printf("%5d %4s %-17s %3d %9.2f %9.2f %9.2f %12.0f %10.1f %9.2f %8.1f %08x %8.2f\n",
+                      n, mode_name, acc.name, threads, best, total / frames, best_cpu, samples,
                       samples / (best * 1e3), best * 1e6 * threads / std::max(samples, 1.0),
                       100.0 * static_cast<double>(stats.rays_cast) /
                           static_cast<double>(std::max<std::uint64_t>(stats.pixels, 1)),
-                      digest);
+                      digest, setup_ms);
           std::fflush(stdout);
         }
       }

@@ -4,6 +4,7 @@
 // frame, writes the images and the report and prints the per-frame table to `out`.
 #pragma once
 
+#include <optional>
 #include <ostream>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "deltacast/mesh.h"
 #include "deltacast/min_max_octree.h"
 #include "deltacast/options.h"
+#include "deltacast/ray_caster.h"
 #include "deltacast/regions.h"
 #include "deltacast/volume_source.h"
 #include "deltacast/voxel_block.h"
@@ -89,6 +91,7 @@ class FramePipeline {
   RankScene scene_;
   ValueRange data_range_;
   RenderSettings render_;
+  std::optional<BlockRenderer> renderer_;  // built once, unless --redistribution-only
   CameraSpec start_;
   RegionGrid regions_;
   std::vector<int> owner_;

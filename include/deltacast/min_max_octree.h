@@ -26,7 +26,7 @@ namespace deltacast {
 
 class MinMaxOctree {
  public:
-  static constexpr int kBrickShift = 3;
+  static constexpr int kBrickShift = 2;
   static constexpr int kBrickCells = 1 << kBrickShift;
 
   MinMaxOctree() = default;

@@ -34,6 +34,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 
 #include <glm/glm.hpp>
 
@@ -90,11 +91,33 @@ float opacity_unit_world(const GridInfo& grid, const RenderSettings& settings);
 // Ghost voxels a block needs for these settings.
 int ghost_voxels(const RenderSettings& settings);
 
-// Renders the samples of `owned` (voxel indices) seen by `camera`, reading `voxels` (which must
-// hold owned plus ghost_voxels(settings) on every side, clamped to the volume). The image covers
-// camera.bounding_rect of the owned box; pixels whose rays miss it are zero. `octree` must have
-// been built from `voxels`; build it once and reuse it across frames. Throws UserError for
-// settings out of range (threads < 1, lattice not a power of two in [1, 64]).
+namespace detail {
+class BlockCaster;
+}
+
+// One block's renderer for fixed settings: what does not depend on the camera (the transfer
+// function's step table, every octree node's skip flag and the levels skips jump by) is built
+// once here and serves every frame. Renders the samples of `owned` (voxel indices), reading
+// `voxels` (which must hold owned plus ghost_voxels(settings) on every side, clamped to the
+// volume); `octree` must have been built from `voxels`. Both must outlive the renderer. Throws
+// UserError for settings out of range (threads < 1, lattice not a power of two in [1, 64]).
+class BlockRenderer {
+ public:
+  BlockRenderer(const VoxelBlock& voxels, const MinMaxOctree& octree, const Box3i& owned,
+                const RenderSettings& settings);
+  ~BlockRenderer();
+  BlockRenderer(BlockRenderer&&) noexcept;
+  BlockRenderer& operator=(BlockRenderer&&) noexcept;
+
+  // The image covers camera.bounding_rect of the owned box; pixels whose rays miss it are zero.
+  Image render(const Camera& camera, RenderStats* stats = nullptr) const;
+
+ private:
+  Box3i owned_;
+  std::unique_ptr<detail::BlockCaster> caster_;
+};
+
+// One frame of a BlockRenderer made for this call: the same image, with the set-up paid each time.
 Image render_block(const Camera& camera, const VoxelBlock& voxels, const MinMaxOctree& octree,
                    const Box3i& owned, const RenderSettings& settings,
                    RenderStats* stats = nullptr);

@@ -13,6 +13,7 @@
 // unit distance (world units); without it the renderer's default applies.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,9 +93,14 @@ class StepTable {
   // range of the transfer function. False for an empty or NaN range. O(1).
   bool transparent_over(float lo, float hi) const;
 
+  // Per entry i < entries(): 1 when entries i and i + 1 are both zero, so that every lookup that
+  // reads from entry i is exactly (0, 0, 0, 0) and adds nothing to a ray; else 0.
+  const std::uint8_t* clear_pairs() const { return clear_pairs_.data(); }
+
  private:
   std::vector<glm::vec4> table_;     // entries + 1, the last one repeated
   std::vector<int> nonzero_before_;  // entries [0, i) that are not all zero
+  std::vector<std::uint8_t> clear_pairs_;
   float lo_ = 0.0f, scale_ = 1.0f, last_ = 0.0f;
 };
 

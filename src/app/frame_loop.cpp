@@ -197,6 +197,9 @@ FramePipeline::FramePipeline(Communicator& comm, const Options& options)
     }
   }
   render_ = fit_render_settings(options, data_range_);
+  if (!options.redistribution_only) {
+    renderer_.emplace(scene_.voxels, scene_.octree, scene_.owned, render_);
+  }
 }
 
 void FramePipeline::hold_for_network(const std::vector<std::uint64_t>& bytes_to,
@@ -232,8 +235,7 @@ FrameResult FramePipeline::render(const Camera& camera) {
     if (options_.redistribution_only) {
       local.image = Image(camera.bounding_rect(owned_world_box(scene_.grid, scene_.owned)));
     } else {
-      local.image =
-          render_block(camera, scene_.voxels, scene_.octree, scene_.owned, render_, &render_stats);
+      local.image = renderer_->render(camera, &render_stats);
     }
     rec.phase[static_cast<int>(Phase::Render)] = clock.elapsed();
   }

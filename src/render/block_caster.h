@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -243,12 +244,18 @@ class BlockCaster {
   BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, const Box3i& owned,
               const RenderSettings& settings);
 
-  Rgba cast(const Ray& ray, RenderStats& stats) const;
+  // With `depths` (ContributionMask::depths), only the samples within them (and two more on either
+  // side, for rounding) are visited: the others lie in skippable nodes, so the result is the same.
+  Rgba cast(const Ray& ray, RenderStats& stats,
+            glm::vec2 depths = glm::vec2(-std::numeric_limits<float>::infinity(),
+                                         std::numeric_limits<float>::infinity())) const;
 
   // Per octree node (MinMaxOctree::node_offset order): 0 when a sample in it may contribute;
   // otherwise dvr: kSkipTransparent; iso: kSkipBelow (max < iso) or kSkipAbove (min >= iso).
   static constexpr std::uint8_t kSkipTransparent = 1, kSkipBelow = 1, kSkipAbove = 2;
   const std::vector<std::uint8_t>& skippable() const { return skip_; }
+  // Per octree node: 1 when every brick in it may contribute (skippable() == 0 throughout).
+  const std::vector<std::uint8_t>& whole() const { return whole_; }
   const MinMaxOctree* octree() const { return octree_; }
   const RenderSettings& settings() const { return settings_; }
   const GridInfo& grid() const { return voxels_.grid(); }
@@ -316,7 +323,7 @@ class BlockCaster {
   glm::vec3 refine(const RaySetup& r, std::int64_t k, float a, float b) const;
 
   const VoxelBlock& voxels_;
-  const RenderSettings& settings_;
+  RenderSettings settings_;
   CellSampler sampler_;
   glm::vec3 box_lo_{0.0f}, box_hi_{0.0f};  // owned, half-open, index space
   float dt_ = 0.0f;
@@ -327,6 +334,7 @@ class BlockCaster {
   bool skipping_ = false;
   std::vector<std::uint8_t> skip_;
   std::vector<std::uint8_t> skip_level_;  // per brick (level-0 order), see the constructor
+  std::vector<std::uint8_t> whole_;
   std::vector<glm::ivec3> counts_;
   std::vector<std::size_t> offsets_;
   int bricks_x_ = 0, bricks_y_ = 0;  // level-0 node counts

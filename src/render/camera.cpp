@@ -1,5 +1,6 @@
 #include "deltacast/camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -93,6 +94,25 @@ Rect Camera::bounding_rect(const Box3f& box) const {
       static_cast<int>(std::floor(lo.x - 0.5f)) - 1, static_cast<int>(std::floor(lo.y - 0.5f)) - 1,
       static_cast<int>(std::ceil(hi.x - 0.5f)) + 2, static_cast<int>(std::ceil(hi.y - 0.5f)) + 2};
   return intersect(r, screen());
+}
+
+glm::vec2 Camera::depth_range(const Box3f& box) const {
+  float lo = std::numeric_limits<float>::max(), hi = -std::numeric_limits<float>::max();
+  for (int c = 0; c < 8; ++c) {
+    const glm::vec3 p((c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y,
+                      (c & 4) ? box.hi.z : box.lo.z);
+    const glm::vec3 d = p - spec_.eye;
+    const float t = spec_.orthographic ? glm::dot(d, forward_) : glm::length(d);
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+  if (!spec_.orthographic) {
+    // The nearest point of the box, which need not be a corner.
+    lo = glm::length(glm::clamp(spec_.eye, box.lo, box.hi) - spec_.eye);
+  }
+  // Relative slack for the rounding of these sums and of the rays' own positions.
+  const float slack = 1e-4f * (std::abs(lo) + std::abs(hi) + glm::length(box.hi - box.lo)) + 1e-6f;
+  return {lo - slack, hi + slack};
 }
 
 glm::vec3 Camera::ordering_eye(const Box3f& scene) const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <limits>
 
 namespace deltacast::detail {
 
@@ -16,24 +17,38 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
     : rect_(rect),
       w_(rect.width()),
       marks_(static_cast<std::size_t>(rect.area()), 0),
+      depths_(static_cast<std::size_t>(rect.area()),
+              glm::vec2(std::numeric_limits<float>::infinity(),
+                        -std::numeric_limits<float>::infinity())),
       sums_(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(rect.height() + 1), 0) {
   const RenderSettings& settings = caster.settings();
   if (settings.mode == RenderMode::Iso && settings.step_vox > 1.0f) {
     std::fill(marks_.begin(), marks_.end(), std::uint8_t{1});
+    std::fill(
+        depths_.begin(), depths_.end(),
+        glm::vec2(-std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()));
   } else {
     const MinMaxOctree& octree = *caster.octree();
     const GridInfo& grid = caster.grid();
     const std::vector<std::uint8_t>& skip = caster.skippable();
+    const std::vector<std::uint8_t>& whole = caster.whole();
     // Descend from the root only into nodes that may contribute.
     const std::function<void(int, glm::ivec3)> visit = [&](int level, glm::ivec3 node) {
-      if (skip[octree.node_offset(level, node)] != 0) return;
-      const Rect r =
-          intersect(camera.bounding_rect(octree.node_world_box(grid, level, node)), rect);
+      const std::size_t offset = octree.node_offset(level, node);
+      if (skip[offset] != 0) return;
+      const Box3f box = octree.node_world_box(grid, level, node);
+      const Rect r = intersect(camera.bounding_rect(box), rect);
       if (r.empty()) return;
-      if (level == 0 || r.area() <= kMarkWholeAreaPx) {
+      // Its children would mark about the same pixels when they all may contribute.
+      if (level == 0 || r.area() <= kMarkWholeAreaPx || whole[offset] != 0) {
+        const glm::vec2 d = camera.depth_range(box);
         for (int y = r.y0; y < r.y1; ++y) {
-          std::fill_n(marks_.begin() + static_cast<std::ptrdiff_t>(index(r.x0, y)), r.width(),
+          const std::size_t row = index(r.x0, y);
+          std::fill_n(marks_.begin() + static_cast<std::ptrdiff_t>(row), r.width(),
                       std::uint8_t{1});
+          for (std::size_t i = row; i < row + static_cast<std::size_t>(r.width()); ++i) {
+            depths_[i] = {std::min(depths_[i].x, d.x), std::max(depths_[i].y, d.y)};
+          }
         }
         return;
       }

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/glm.hpp>
+
 #include "block_caster.h"
 #include "deltacast/camera.h"
 #include "deltacast/image.h"
@@ -20,6 +22,10 @@ namespace deltacast::detail {
 // samples share a voxel, so a node below and a node above the isovalue are never consecutive. With
 // a larger step in iso mode that argument fails, and the mask marks every pixel. Kept as per-pixel
 // marks and a summed-area table for O(1) box queries. Needs caster.octree().
+//
+// Per marked pixel it also keeps the depths (Camera::depth_range) between which its ray can be
+// inside one of those nodes: the samples before and after lie in skippable nodes only, so a ray
+// may start and end there (BlockCaster::cast) with the same result.
 class ContributionMask {
  public:
   ContributionMask(const Camera& camera, const BlockCaster& caster, const Rect& rect);
@@ -31,6 +37,9 @@ class ContributionMask {
   bool any(int x0, int y0, int x1, int y1) const;
   // Marked pixels.
   std::int64_t count() const;
+  // For a marked pixel, the depths [x, y] along its ray outside which no node that can contribute
+  // lies; (-inf, inf) where the mask marks every pixel.
+  glm::vec2 depths(int x, int y) const { return depths_[index(x, y)]; }
 
  private:
   std::size_t index(int x, int y) const {
@@ -45,6 +54,7 @@ class ContributionMask {
   Rect rect_;
   int w_;
   std::vector<std::uint8_t> marks_;
+  std::vector<glm::vec2> depths_;
   std::vector<int> sums_;
 };
 

@@ -187,6 +187,30 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
   up.resize(static_cast<std::size_t>(counts_[0].x) * static_cast<std::size_t>(counts_[0].y) *
             static_cast<std::size_t>(counts_[0].z));
   skip_level_ = std::move(up);
+  // Bottom-up: a node is whole when it may contribute and so does every brick in it.
+  whole_.assign(skip_.size(), 0);
+  for (int level = 0; level < levels; ++level) {
+    const glm::ivec3 n = counts_[static_cast<std::size_t>(level)];
+    for (int z = 0; z < n.z; ++z) {
+      for (int y = 0; y < n.y; ++y) {
+        for (int x = 0; x < n.x; ++x) {
+          const glm::ivec3 node(x, y, z);
+          const std::size_t i = octree_->node_offset(level, node);
+          bool whole = skip_[i] == 0;
+          if (whole && level > 0) {
+            const glm::ivec3 below = counts_[static_cast<std::size_t>(level) - 1];
+            for (int c = 0; c < 8 && whole; ++c) {
+              const glm::ivec3 child = 2 * node + glm::ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+              if (glm::all(glm::lessThan(child, below))) {
+                whole = whole_[octree_->node_offset(level - 1, child)] != 0;
+              }
+            }
+          }
+          whole_[i] = whole ? 1 : 0;
+        }
+      }
+    }
+  }
 }
 
 namespace {
@@ -316,14 +340,34 @@ std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64
 }
 #endif
 
-Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats) const {
+Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats, glm::vec2 depths) const {
   RaySetup r;
   if (!setup_ray(ray, voxels_.grid(), dt_, &r)) return {};
   // The owned run of samples, decided from their float positions (sample_range.h).
   const SampleRun run = owned_samples(r, box_lo_, box_hi_);
   if (run.empty()) return {};
-  const std::int64_t k_lo = run.begin, k_hi = run.end - 1;
+  std::int64_t k_lo = run.begin, k_hi = run.end - 1;
   ++stats.rays;
+  // A sample whose computed position lies in a node is within rounding of the ray's point at its
+  // t, so its t is within the node's depth range but for that rounding, which the two samples of
+  // margin cover; in iso mode the crossing after the last such sample is one sample further.
+  if (std::isfinite(depths.x)) {
+    const double first = std::floor((static_cast<double>(depths.x) - static_cast<double>(r.t0)) /
+                                    static_cast<double>(r.dt)) -
+                         2.0;
+    if (first > static_cast<double>(k_lo)) {
+      k_lo = first > static_cast<double>(k_hi) ? k_hi + 1 : static_cast<std::int64_t>(first);
+    }
+  }
+  if (std::isfinite(depths.y)) {
+    const double last = std::ceil((static_cast<double>(depths.y) - static_cast<double>(r.t0)) /
+                                  static_cast<double>(r.dt)) +
+                        2.0;
+    if (last < static_cast<double>(k_hi)) {
+      k_hi = last < static_cast<double>(k_lo) ? k_lo - 1 : static_cast<std::int64_t>(last);
+    }
+  }
+  if (k_hi < k_lo || !(depths.x <= depths.y)) return {};
 #if defined(__SSE2__)
   if (settings_.mode == RenderMode::Dvr) {
     // cast_dvr_lanes holds sample indices in 32 bits.
@@ -479,6 +523,7 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
                dz = _mm_set1_ps(r.dir4[2]);
   const __m128 t0s = _mm_set1_ps(t0), dts = _mm_set1_ps(dt);
   const float* table = table_.data();
+  const std::uint8_t* clear_pairs = table_.clear_pairs();
   const __m128 t_lo = _mm_set1_ps(table_.index_lo()), t_scale = _mm_set1_ps(table_.index_scale());
   const __m128 t_last = _mm_set1_ps(table_.index_last()), one = _mm_set1_ps(1.0f);
   const float art = settings_.art_threshold;
@@ -530,7 +575,14 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
       alignas(16) std::int32_t e[4];
       _mm_store_ps(f, _mm_sub_ps(x, _mm_cvtepi32_ps(xi)));
       _mm_store_si128(reinterpret_cast<__m128i*>(e), xi);
-      int j = 0;
+      // Samples whose table entries are all zero add exactly nothing (acc + w * 0 == acc), so a
+      // batch of only such samples is counted and passed over.
+      const unsigned clear = static_cast<unsigned>(clear_pairs[e[0]]) |
+                             static_cast<unsigned>(clear_pairs[e[1]]) << 1 |
+                             static_cast<unsigned>(clear_pairs[e[2]]) << 2 |
+                             static_cast<unsigned>(clear_pairs[e[3]]) << 3;
+      const unsigned lead = (1u << m) - 1u;
+      int j = (clear & lead) == lead ? m : 0;
       for (; j < m; ++j) {
         const float* p = table + 4 * static_cast<std::ptrdiff_t>(e[j]);
         const __m128 a = _mm_loadu_ps(p), b = _mm_loadu_ps(p + 4);
@@ -679,7 +731,8 @@ void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
     for (int y = next_row++; y < rect.y1; y = next_row++) {
       for (int x = rect.x0; x < rect.x1; ++x) {
         if (mask && !mask->marked(x, y)) continue;
-        image.at(x, y) = caster.cast(camera.ray(x, y), local);
+        image.at(x, y) = mask ? caster.cast(camera.ray(x, y), local, mask->depths(x, y))
+                              : caster.cast(camera.ray(x, y), local);
         ++local.rays_cast;
       }
     }
@@ -698,13 +751,13 @@ void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
   }
 }
 
-Image render_with(const Camera& camera, const VoxelBlock& voxels, const MinMaxOctree* octree,
-                  const Box3i& owned, const RenderSettings& settings, RenderStats* stats) {
-  check_settings(settings);
-  const Rect rect = camera.bounding_rect(owned_world_box(voxels.grid(), owned));
+// One frame of `caster`'s block seen by `camera`.
+Image render_image(const Camera& camera, const detail::BlockCaster& caster, const Box3i& owned,
+                   RenderStats* stats) {
+  const RenderSettings& settings = caster.settings();
+  const Rect rect = camera.bounding_rect(owned_world_box(caster.grid(), owned));
   Image image(rect);
   if (rect.empty() || owned.empty()) return image;
-  const detail::BlockCaster caster(voxels, octree, owned, settings);
   RenderStats local;
   local.pixels = static_cast<std::uint64_t>(rect.area());
   if (settings.adaptive) {
@@ -726,18 +779,35 @@ Image render_with(const Camera& camera, const VoxelBlock& voxels, const MinMaxOc
 
 }  // namespace
 
+BlockRenderer::BlockRenderer(const VoxelBlock& voxels, const MinMaxOctree& octree,
+                             const Box3i& owned, const RenderSettings& settings)
+    : owned_(owned) {
+  check_settings(settings);
+  caster_ = std::make_unique<detail::BlockCaster>(voxels, &octree, owned, settings);
+}
+
+BlockRenderer::~BlockRenderer() = default;
+BlockRenderer::BlockRenderer(BlockRenderer&&) noexcept = default;
+BlockRenderer& BlockRenderer::operator=(BlockRenderer&&) noexcept = default;
+
+Image BlockRenderer::render(const Camera& camera, RenderStats* stats) const {
+  return render_image(camera, *caster_, owned_, stats);
+}
+
 Image render_block(const Camera& camera, const VoxelBlock& voxels, const MinMaxOctree& octree,
                    const Box3i& owned, const RenderSettings& settings, RenderStats* stats) {
-  return render_with(camera, voxels, &octree, owned, settings, stats);
+  return BlockRenderer(voxels, octree, owned, settings).render(camera, stats);
 }
 
 Image render_block(const Camera& camera, const VoxelBlock& voxels, const Box3i& owned,
                    const RenderSettings& settings, RenderStats* stats) {
+  check_settings(settings);
   if (settings.octree || settings.adaptive) {
     const MinMaxOctree octree(voxels);
-    return render_with(camera, voxels, &octree, owned, settings, stats);
+    return render_image(camera, detail::BlockCaster(voxels, &octree, owned, settings), owned,
+                        stats);
   }
-  return render_with(camera, voxels, nullptr, owned, settings, stats);
+  return render_image(camera, detail::BlockCaster(voxels, nullptr, owned, settings), owned, stats);
 }
 
 }  // namespace deltacast

@@ -11,6 +11,10 @@
 #include "deltacast/gaussian_field.h"
 #include "deltacast/min_max_octree.h"
 #include "deltacast/ray_caster.h"
+#include "deltacast/sample_range.h"
+
+#include "block_caster.h"
+#include "contribution_mask.h"
 
 namespace deltacast {
 namespace {
@@ -172,6 +176,72 @@ TEST(Threads, OneAndThreeThreadsGiveBitIdenticalImages) {
       }
     }
   }
+}
+
+TEST(BlockRenderer, ReusedAcrossFramesEqualsARendererPerFrame) {
+  const GridInfo grid = unit_cube_grid({40, 36, 32});
+  const Box3i all{glm::ivec3(0), grid.dims};
+  const VoxelBlock whole(grid, all, sample_field(default_gaussian_field(), grid, all));
+  const MinMaxOctree octree(whole);
+  for (RenderMode mode : {RenderMode::Iso, RenderMode::Dvr}) {
+    RenderSettings s;
+    s.mode = mode;
+    const BlockRenderer renderer(whole, octree, all, s);
+    for (const View& view : views(grid, 41, 37)) {
+      const Camera camera(view.spec);
+      RenderStats reused_stats, fresh_stats;
+      const Image reused = renderer.render(camera, &reused_stats);
+      const Image fresh = render_block(camera, whole, octree, all, s, &fresh_stats);
+      EXPECT_TRUE(bit_identical(reused, fresh)) << view.name;
+      EXPECT_EQ(reused_stats.samples, fresh_stats.samples) << view.name;
+      EXPECT_EQ(reused_stats.rays_cast, fresh_stats.rays_cast) << view.name;
+    }
+  }
+}
+
+// What lets the caster start and end a ray at its pixel's depths: every sample of the ray whose
+// computed position lies in a brick that may contribute has its t within them (before the two
+// samples of margin the caster adds), and its pixel is marked.
+TEST(ContributionMask, DepthsHoldEverySampleThatMayContribute) {
+  const GridInfo grid = unit_cube_grid({45, 38, 33});
+  const Box3i all{glm::ivec3(0), grid.dims};
+  const VoxelBlock whole(grid, all, sample_field(default_gaussian_field(), grid, all));
+  const MinMaxOctree octree(whole);
+  const detail::CellSampler sampler(whole);
+  const glm::vec3 lo(-0.5f), hi = glm::vec3(grid.dims) - 0.5f;
+  std::int64_t checked = 0;
+  for (RenderMode mode : {RenderMode::Iso, RenderMode::Dvr}) {
+    RenderSettings s;
+    s.mode = mode;
+    const detail::BlockCaster caster(whole, &octree, all, s);
+    const float dt = step_world(grid, s);
+    for (const View& view : views(grid, 48, 40)) {
+      const Camera camera(view.spec);
+      const Rect rect = camera.bounding_rect(owned_world_box(grid, all));
+      const detail::ContributionMask mask(camera, caster, rect);
+      for (int y = rect.y0; y < rect.y1; ++y) {
+        for (int x = rect.x0; x < rect.x1; ++x) {
+          SampleRay ray;
+          if (!make_sample_ray(camera.ray(x, y), grid, dt, &ray)) continue;
+          for (std::int64_t k = 0; k <= ray.k_max; ++k) {
+            const glm::vec3 u = ray.position(k);
+            if (glm::any(glm::lessThan(u, lo)) || glm::any(glm::greaterThanEqual(u, hi))) continue;
+            const detail::CellSampler::Cell c = sampler.locate(u.x, u.y, u.z);
+            const glm::ivec3 brick = glm::ivec3(c.x, c.y, c.z) >> MinMaxOctree::kBrickShift;
+            if (caster.skippable()[octree.node_offset(0, brick)] != 0) continue;
+            ++checked;
+            ASSERT_TRUE(mask.marked(x, y)) << view.name << " pixel " << x << "," << y;
+            const float t = ray.t0 + static_cast<float>(k) * ray.dt;
+            const glm::vec2 d = mask.depths(x, y);
+            ASSERT_TRUE(t >= d.x && t <= d.y)
+                << view.name << " pixel " << x << "," << y << " sample " << k << " t " << t
+                << " outside [" << d.x << ", " << d.y << "]";
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 10000);
 }
 
 TEST(RenderSettings, RefusesBadThreadCountAndLattice) {

@@ -19,12 +19,15 @@ VoxelBlock field_block(const GridInfo& grid, const Box3i& box) {
 TEST(MinMaxOctree, LevelsShrinkToOneNode) {
   const GridInfo grid = unit_cube_grid({37, 29, 9});
   const MinMaxOctree octree(field_block(grid, {glm::ivec3(0), grid.dims}));
-  // 36 x 28 x 8 cells -> bricks 5 x 4 x 1 -> 3 x 2 x 1 -> 2 x 1 x 1 -> 1 x 1 x 1.
-  ASSERT_EQ(octree.levels(), 4);
-  EXPECT_EQ(octree.node_counts(0), glm::ivec3(5, 4, 1));
-  EXPECT_EQ(octree.node_counts(1), glm::ivec3(3, 2, 1));
-  EXPECT_EQ(octree.node_counts(3), glm::ivec3(1));
-  EXPECT_EQ(octree.node_total(), std::size_t{20 + 6 + 2 + 1});
+  // 36 x 28 x 8 cells -> bricks of 4^3 cells 9 x 7 x 2 -> 5 x 4 x 1 -> 3 x 2 x 1 -> 2 x 1 x 1
+  // -> 1 x 1 x 1.
+  static_assert(MinMaxOctree::kBrickCells == 4, "the counts below are for 4^3-cell bricks");
+  ASSERT_EQ(octree.levels(), 5);
+  EXPECT_EQ(octree.node_counts(0), glm::ivec3(9, 7, 2));
+  EXPECT_EQ(octree.node_counts(1), glm::ivec3(5, 4, 1));
+  EXPECT_EQ(octree.node_counts(2), glm::ivec3(3, 2, 1));
+  EXPECT_EQ(octree.node_counts(4), glm::ivec3(1));
+  EXPECT_EQ(octree.node_total(), std::size_t{126 + 20 + 6 + 2 + 1});
 }
 
 TEST(MinMaxOctree, ConstantVolumeHasPointRanges) {

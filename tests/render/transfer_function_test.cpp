@@ -62,5 +62,37 @@ TEST(StepTable, ZeroOpacityStaysExactlyZero) {
   EXPECT_GT(t.lookup(0.5f).a, 0.0f);
 }
 
+TEST(StepTable, ClearPairsMarkExactlyTheEntriesWhoseLookupsAreZero) {
+  // Transparent below 0.1 and in a gap between 0.5 and 0.6 (away from the control points there
+  // interpolation between two zero entries is zero, next to them it is not).
+  const TransferFunction tf({{0.0f, {0.1f, 0.2f, 0.6f, 0.0f}},
+                             {0.1f, {0.1f, 0.2f, 0.6f, 0.0f}},
+                             {0.3f, {0.9f, 0.5f, 0.1f, 0.5f}},
+                             {0.5f, {0.9f, 0.5f, 0.1f, 0.0f}},
+                             {0.6f, {0.9f, 0.5f, 0.1f, 0.0f}},
+                             {1.0f, {1.0f, 1.0f, 1.0f, 0.9f}}},
+                            "gap");
+  const StepTable t(tf, 0.01f, 0.02f, 256);
+  int clear = 0, open = 0;
+  for (int i = 0; i <= 20000; ++i) {
+    const float v = -0.1f + 1.2f * static_cast<float>(i) / 20000.0f;
+    const bool zero = t.lookup(v) == glm::vec4(0.0f);
+    const int entry = t.entry(v).i;
+    if (t.clear_pairs()[entry] != 0) {
+      ASSERT_TRUE(zero) << "value " << v << " entry " << entry;
+      ++clear;
+    } else {
+      ++open;
+    }
+  }
+  // Both transparent stretches are found (and the opaque ones are not).
+  EXPECT_NE(t.clear_pairs()[t.entry(0.05f).i], 0);
+  EXPECT_NE(t.clear_pairs()[t.entry(0.55f).i], 0);
+  EXPECT_EQ(t.clear_pairs()[t.entry(0.3f).i], 0);
+  EXPECT_EQ(t.clear_pairs()[t.entry(0.8f).i], 0);
+  EXPECT_GT(clear, 3000);
+  EXPECT_GT(open, 10000);
+}
+
 }  // namespace
 }  // namespace deltacast
