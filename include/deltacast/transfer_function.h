@@ -94,7 +94,8 @@ class StepTable {
   bool transparent_over(float lo, float hi) const;
 
   // Per entry i < entries(): 1 when entries i and i + 1 are both zero, so that every lookup that
-  // reads from entry i is exactly (0, 0, 0, 0) and adds nothing to a ray; else 0.
+  // reads from entry i is exactly (0, 0, 0, 0) and adds nothing to a ray; else 0. Followed by 3
+  // bytes of padding, so that a 32-bit read at any entry stays inside.
   const std::uint8_t* clear_pairs() const { return clear_pairs_.data(); }
 
  private:

@@ -189,6 +189,19 @@ class CellSampler {
   }
 #endif
 
+  // What vector code elsewhere needs to read the block as read4 does: the first voxel, the
+  // strides of y and z, the block's lo corner and size, and locate's clamp (hi) and cap per axis.
+  struct Layout {
+    const float* base;
+    std::int32_t dy, dz;
+    glm::ivec3 lo, size, cap;
+    glm::vec3 hi;
+  };
+  Layout layout() const {
+    return {base_, static_cast<std::int32_t>(dy_), static_cast<std::int32_t>(dz_), lo_,
+            size_, {cap_x_, cap_y_, cap_z_},       {hi_x_, hi_y_, hi_z_}};
+  }
+
   float read(const Cell& c) const {
     const float* p = base_ + (offset0_ + c.x + c.y * sy_ + c.z * sz_);
     const float c00 = p[0] + c.fx * (p[dx_] - p[0]);
@@ -236,7 +249,17 @@ class CellSampler {
   __m128i size4_x_ = _mm_setzero_si128(), size4_y_ = _mm_setzero_si128();
 #endif
   std::ptrdiff_t count_ = 0;  // voxels in the block
+  glm::ivec3 lo_{0}, size_{0};
 };
+
+// Eight samples per register (AVX2) where the processor has it: x86-64 builds with GCC or Clang,
+// chosen at run time, so that one binary runs everywhere.
+#if defined(__x86_64__) && defined(__SSE2__) && (defined(__GNUC__) || defined(__clang__))
+#define DELTACAST_WIDE_LANES 1
+#include <immintrin.h>
+#else
+#define DELTACAST_WIDE_LANES 0
+#endif
 
 class BlockCaster {
  public:
@@ -257,6 +280,12 @@ class BlockCaster {
   // Per octree node: 1 when every brick in it may contribute (skippable() == 0 throughout).
   const std::vector<std::uint8_t>& whole() const { return whole_; }
   const MinMaxOctree* octree() const { return octree_; }
+
+  // Whether dvr rays go eight samples at a time (AVX2, when the processor has it; the default)
+  // or four (SSE2). Both give bit-identical results; this is for tests and benchmarks to compare.
+  bool wide_lanes() const { return wide_; }
+  void use_wide_lanes(bool on) { wide_ = on && wide_available(); }
+  static bool wide_available();
   const RenderSettings& settings() const { return settings_; }
   const GridInfo& grid() const { return voxels_.grid(); }
 
@@ -311,6 +340,11 @@ class BlockCaster {
   Rgba cast_iso_lanes(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                       RenderStats& stats) const;
 #endif
+#if DELTACAST_WIDE_LANES
+  // cast_dvr_lanes with eight samples per register; the same requirements, room for 8 more.
+  __attribute__((target("avx2"))) Rgba cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo,
+                                                       std::int64_t k_hi, RenderStats& stats) const;
+#endif
   // Adds the surface crossed between samples k-1 (value prev, read when prev_known, else read
   // here) and k (value v) to acc; true when that ends the ray (adaptive termination).
   bool add_crossing(const RaySetup& r, std::int64_t k, bool prev_known, float prev, float v,
@@ -335,6 +369,10 @@ class BlockCaster {
   std::vector<std::uint8_t> skip_;
   std::vector<std::uint8_t> skip_level_;  // per brick (level-0 order), see the constructor
   std::vector<std::uint8_t> whole_;
+  // The bricks' flags (level-0 part of skip_) with 3 bytes of padding, so that a 32-bit gather
+  // at any brick stays inside.
+  std::vector<std::uint8_t> brick_skip_;
+  bool wide_ = false;
   std::vector<glm::ivec3> counts_;
   std::vector<std::size_t> offsets_;
   int bricks_x_ = 0, bricks_y_ = 0;  // level-0 node counts

@@ -106,6 +106,8 @@ CellSampler::CellSampler(const VoxelBlock& voxels) {
   size4_y_ = _mm_set1_epi32(size.y);
 #endif
   count_ = static_cast<std::ptrdiff_t>(voxels.values().size());
+  lo_ = lo;
+  size_ = size;
 }
 
 namespace {
@@ -187,6 +189,10 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
   up.resize(static_cast<std::size_t>(counts_[0].x) * static_cast<std::size_t>(counts_[0].y) *
             static_cast<std::size_t>(counts_[0].z));
   skip_level_ = std::move(up);
+  brick_skip_.assign(skip_.begin(),
+                     skip_.begin() + static_cast<std::ptrdiff_t>(skip_level_.size()));
+  brick_skip_.resize(brick_skip_.size() + 3, 0);
+  wide_ = wide_available();
   // Bottom-up: a node is whole when it may contribute and so does every brick in it.
   whole_.assign(skip_.size(), 0);
   for (int level = 0; level < levels; ++level) {
@@ -211,6 +217,14 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
       }
     }
   }
+}
+
+bool BlockCaster::wide_available() {
+#if DELTACAST_WIDE_LANES
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
 }
 
 namespace {
@@ -371,8 +385,11 @@ Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats, glm::vec2 depths) con
 #if defined(__SSE2__)
   if (settings_.mode == RenderMode::Dvr) {
     // cast_dvr_lanes holds sample indices in 32 bits.
-    constexpr std::int64_t kLimit = std::numeric_limits<std::int32_t>::max() - 4;
+    constexpr std::int64_t kLimit = std::numeric_limits<std::int32_t>::max() - 8;
     if (sampler_.quads() && k_lo >= -kLimit && k_hi <= kLimit) {
+#if DELTACAST_WIDE_LANES
+      if (wide_ && skipping_) return cast_dvr_lanes8(r, k_lo, k_hi, stats);
+#endif
       return cast_dvr_lanes(r, k_lo, k_hi, stats);
     }
   } else if (sampler_.pairs()) {
@@ -575,22 +592,23 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
       alignas(16) std::int32_t e[4];
       _mm_store_ps(f, _mm_sub_ps(x, _mm_cvtepi32_ps(xi)));
       _mm_store_si128(reinterpret_cast<__m128i*>(e), xi);
-      // Samples whose table entries are all zero add exactly nothing (acc + w * 0 == acc), so a
-      // batch of only such samples is counted and passed over.
+      // Samples whose table entries are all zero add exactly nothing (acc + w * 0 == acc).
       const unsigned clear = static_cast<unsigned>(clear_pairs[e[0]]) |
                              static_cast<unsigned>(clear_pairs[e[1]]) << 1 |
                              static_cast<unsigned>(clear_pairs[e[2]]) << 2 |
                              static_cast<unsigned>(clear_pairs[e[3]]) << 3;
-      const unsigned lead = (1u << m) - 1u;
-      int j = (clear & lead) == lead ? m : 0;
-      for (; j < m; ++j) {
-        const float* p = table + 4 * static_cast<std::ptrdiff_t>(e[j]);
-        const __m128 a = _mm_loadu_ps(p), b = _mm_loadu_ps(p + 4);
-        const __m128 s = _mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(f[j]), _mm_sub_ps(b, a)));
+      // The leading samples, in order, but for those that add nothing; j counts the samples
+      // taken, up to the one that ends the ray.
+      int j = m;
+      for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
+        const int b = __builtin_ctz(todo);
+        const float* p = table + 4 * static_cast<std::ptrdiff_t>(e[b]);
+        const __m128 lo = _mm_loadu_ps(p), hi = _mm_loadu_ps(p + 4);
+        const __m128 s = _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f[b]), _mm_sub_ps(hi, lo)));
         acc = _mm_add_ps(acc, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(acc, acc, 0xff)), s));
         if (_mm_cvtss_f32(_mm_shuffle_ps(acc, acc, 0xff)) >= art) {
           done = true;
-          ++j;
+          j = b + 1;
           break;
         }
       }
@@ -609,6 +627,154 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
   _mm_store_ps(rgba, acc);
   return {rgba[0], rgba[1], rgba[2], rgba[3]};
 }
+
+#if DELTACAST_WIDE_LANES
+// cast_dvr_lanes with sample k + j in lane j of eight: the same operations per lane in the same
+// order (no fused multiply-add: this function is compiled for AVX2 alone), the corner values and
+// the flags fetched by gathers. Only used with skipping on (the flags come from brick_skip_).
+__attribute__((target("avx2"))) Rgba BlockCaster::cast_dvr_lanes8(const RaySetup& r,
+                                                                  std::int64_t k_lo,
+                                                                  std::int64_t k_hi,
+                                                                  RenderStats& stats) const {
+  const CellSampler::Layout v = sampler_.layout();
+  const __m256 ox = _mm256_set1_ps(r.origin4[0]), oy = _mm256_set1_ps(r.origin4[1]),
+               oz = _mm256_set1_ps(r.origin4[2]);
+  const __m256 dx = _mm256_set1_ps(r.dir4[0]), dy = _mm256_set1_ps(r.dir4[1]),
+               dz = _mm256_set1_ps(r.dir4[2]);
+  const __m256 t0s = _mm256_set1_ps(r.t0), dts = _mm256_set1_ps(dt_);
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 hi_x = _mm256_set1_ps(v.hi.x), hi_y = _mm256_set1_ps(v.hi.y),
+               hi_z = _mm256_set1_ps(v.hi.z);
+  const __m256 cap_x = _mm256_set1_ps(static_cast<float>(v.cap.x)),
+               cap_y = _mm256_set1_ps(static_cast<float>(v.cap.y)),
+               cap_z = _mm256_set1_ps(static_cast<float>(v.cap.z));
+  const __m256i vlo_x = _mm256_set1_epi32(v.lo.x), vlo_y = _mm256_set1_epi32(v.lo.y),
+                vlo_z = _mm256_set1_epi32(v.lo.z);
+  const __m256i size_x = _mm256_set1_epi32(v.size.x), size_y = _mm256_set1_epi32(v.size.y);
+  const __m256i lo_x = _mm256_set1_epi32(lo_.x), lo_y = _mm256_set1_epi32(lo_.y),
+                lo_z = _mm256_set1_epi32(lo_.z);
+  const __m256i bricks_x = _mm256_set1_epi32(bricks_x_), bricks_y = _mm256_set1_epi32(bricks_y_);
+  const __m256i low_byte = _mm256_set1_epi32(0xff);
+  const __m256 t_lo = _mm256_set1_ps(table_.index_lo()),
+               t_scale = _mm256_set1_ps(table_.index_scale()),
+               t_last = _mm256_set1_ps(table_.index_last());
+  const float* base = v.base;
+  const float* table = table_.data();
+  const int* flags = reinterpret_cast<const int*>(brick_skip_.data());
+  const int* clear_pairs = reinterpret_cast<const int*>(table_.clear_pairs());
+  const __m128 one = _mm_set1_ps(1.0f);
+  const float art = settings_.art_threshold;
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i k_hi8 = _mm256_set1_epi32(static_cast<std::int32_t>(k_hi));
+  __m128 acc = _mm_setzero_ps();
+  std::uint64_t taken = 0;
+  std::int64_t k = k_lo;
+  for (;;) {
+    assert(inside(position(r, k), box_lo_, box_hi_));
+    const __m256i kj = _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(k)), lane);
+    const __m256i past = _mm256_cmpgt_epi32(kj, k_hi8);
+    const __m256i kc = _mm256_blendv_epi8(kj, k_hi8, past);
+    const __m256 t = _mm256_add_ps(t0s, _mm256_mul_ps(_mm256_cvtepi32_ps(kc), dts));
+    // CellSampler::locate4, axis by axis.
+    const __m256 ux = _mm256_add_ps(ox, _mm256_mul_ps(t, dx));
+    const __m256 uy = _mm256_add_ps(oy, _mm256_mul_ps(t, dy));
+    const __m256 uz = _mm256_add_ps(oz, _mm256_mul_ps(t, dz));
+    const __m256 cx = _mm256_min_ps(hi_x, _mm256_max_ps(zero, ux));
+    const __m256 cy = _mm256_min_ps(hi_y, _mm256_max_ps(zero, uy));
+    const __m256 cz = _mm256_min_ps(hi_z, _mm256_max_ps(zero, uz));
+    const __m256 ix = _mm256_min_ps(cap_x, _mm256_cvtepi32_ps(_mm256_cvttps_epi32(cx)));
+    const __m256 iy = _mm256_min_ps(cap_y, _mm256_cvtepi32_ps(_mm256_cvttps_epi32(cy)));
+    const __m256 iz = _mm256_min_ps(cap_z, _mm256_cvtepi32_ps(_mm256_cvttps_epi32(cz)));
+    const __m256 fx = _mm256_sub_ps(cx, ix), fy = _mm256_sub_ps(cy, iy), fz = _mm256_sub_ps(cz, iz);
+    const __m256i nx = _mm256_cvttps_epi32(ix), ny = _mm256_cvttps_epi32(iy),
+                  nz = _mm256_cvttps_epi32(iz);
+    // Bit j: sample k + j is in the run and in a brick that may contribute.
+    const __m256i brick = _mm256_add_epi32(
+        _mm256_srai_epi32(_mm256_sub_epi32(nx, lo_x), MinMaxOctree::kBrickShift),
+        _mm256_mullo_epi32(
+            _mm256_add_epi32(
+                _mm256_srai_epi32(_mm256_sub_epi32(ny, lo_y), MinMaxOctree::kBrickShift),
+                _mm256_mullo_epi32(
+                    _mm256_srai_epi32(_mm256_sub_epi32(nz, lo_z), MinMaxOctree::kBrickShift),
+                    bricks_y)),
+            bricks_x));
+    const __m256i flag = _mm256_and_si256(_mm256_i32gather_epi32(flags, brick, 1), low_byte);
+    const unsigned open = static_cast<unsigned>(
+        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(flag, _mm256_setzero_si256()))));
+    const unsigned keep =
+        open & ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(past))) & 0xffu;
+    // The leading samples to accumulate.
+    const int m = __builtin_ctz(~keep);
+    bool done = false;
+    if (m > 0) {
+      // CellSampler::read4: the corner offset, the eight corners, x, then y, then z.
+      const __m256i at = _mm256_add_epi32(
+          _mm256_sub_epi32(nx, vlo_x),
+          _mm256_mullo_epi32(
+              _mm256_add_epi32(_mm256_sub_epi32(ny, vlo_y),
+                               _mm256_mullo_epi32(_mm256_sub_epi32(nz, vlo_z), size_y)),
+              size_x));
+      const __m256 v000 = _mm256_i32gather_ps(base, at, 4);
+      const __m256 v100 = _mm256_i32gather_ps(base + 1, at, 4);
+      const __m256 v010 = _mm256_i32gather_ps(base + v.dy, at, 4);
+      const __m256 v110 = _mm256_i32gather_ps(base + v.dy + 1, at, 4);
+      const __m256 v001 = _mm256_i32gather_ps(base + v.dz, at, 4);
+      const __m256 v101 = _mm256_i32gather_ps(base + v.dz + 1, at, 4);
+      const __m256 v011 = _mm256_i32gather_ps(base + v.dz + v.dy, at, 4);
+      const __m256 v111 = _mm256_i32gather_ps(base + v.dz + v.dy + 1, at, 4);
+      const __m256 c00 = _mm256_add_ps(v000, _mm256_mul_ps(fx, _mm256_sub_ps(v100, v000)));
+      const __m256 c10 = _mm256_add_ps(v010, _mm256_mul_ps(fx, _mm256_sub_ps(v110, v010)));
+      const __m256 c01 = _mm256_add_ps(v001, _mm256_mul_ps(fx, _mm256_sub_ps(v101, v001)));
+      const __m256 c11 = _mm256_add_ps(v011, _mm256_mul_ps(fx, _mm256_sub_ps(v111, v011)));
+      const __m256 c0 = _mm256_add_ps(c00, _mm256_mul_ps(fy, _mm256_sub_ps(c10, c00)));
+      const __m256 c1 = _mm256_add_ps(c01, _mm256_mul_ps(fy, _mm256_sub_ps(c11, c01)));
+      const __m256 value = _mm256_add_ps(c0, _mm256_mul_ps(fz, _mm256_sub_ps(c1, c0)));
+      // StepTable::lookup's table position, clamped as StepTable::entry does.
+      __m256 x = _mm256_mul_ps(_mm256_sub_ps(value, t_lo), t_scale);
+      x = _mm256_min_ps(t_last, _mm256_max_ps(zero, x));
+      const __m256i xi = _mm256_cvttps_epi32(x);
+      const __m256i cleared =
+          _mm256_and_si256(_mm256_i32gather_epi32(clear_pairs, xi, 1), low_byte);
+      const unsigned clear = ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(
+                                 _mm256_cmpeq_epi32(cleared, _mm256_setzero_si256())))) &
+                             0xffu;
+      alignas(32) float f[8];
+      alignas(32) std::int32_t e[8];
+      _mm256_store_ps(f, _mm256_sub_ps(x, _mm256_cvtepi32_ps(xi)));
+      _mm256_store_si256(reinterpret_cast<__m256i*>(e), xi);
+      // The leading samples, in order, but for those that add nothing; j counts the samples
+      // taken, up to the one that ends the ray.
+      int j = m;
+      for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
+        const int b = __builtin_ctz(todo);
+        const float* p = table + 4 * static_cast<std::ptrdiff_t>(e[b]);
+        const __m128 lo = _mm_loadu_ps(p), hi = _mm_loadu_ps(p + 4);
+        const __m128 s = _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f[b]), _mm_sub_ps(hi, lo)));
+        acc = _mm_add_ps(acc, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(acc, acc, 0xff)), s));
+        if (_mm_cvtss_f32(_mm_shuffle_ps(acc, acc, 0xff)) >= art) {
+          done = true;
+          j = b + 1;
+          break;
+        }
+      }
+      taken += static_cast<std::uint64_t>(j);
+      k += j;
+    }
+    if (done || k > k_hi) break;
+    if (m < 8) {
+      // Sample k is in a brick that cannot contribute.
+      alignas(32) std::int32_t fl[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(fl), flag);
+      k = skip_end(r, k, k_hi, static_cast<std::uint8_t>(fl[m]));
+      if (k > k_hi) break;
+    }
+  }
+  stats.samples += taken;
+  alignas(16) float rgba[4];
+  _mm_store_ps(rgba, acc);
+  return {rgba[0], rgba[1], rgba[2], rgba[3]};
+}
+#endif
 
 Rgba BlockCaster::cast_iso_lanes(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                                  RenderStats& stats) const {

@@ -244,6 +244,44 @@ TEST(ContributionMask, DepthsHoldEverySampleThatMayContribute) {
   EXPECT_GT(checked, 10000);
 }
 
+// The eight-lane (AVX2) and four-lane (SSE2) dvr loops take the same samples and give the same
+// bits, for the whole volume and for blocks with ghosts.
+TEST(WideLanes, EightAndFourLanesGiveBitIdenticalRays) {
+  if (!detail::BlockCaster::wide_available()) GTEST_SKIP() << "no AVX2 on this processor";
+  const GridInfo grid = unit_cube_grid({37, 29, 23});
+  const GaussianField field = default_gaussian_field();
+  const BlockGrid blocks = make_block_grid(grid.dims, {2, 2, 1});
+  std::uint64_t rays = 0;
+  for (const View& view : views(grid, 44, 36)) {
+    const Camera camera(view.spec);
+    for (Case c : cases(1.0f)) {
+      if (c.settings.mode != RenderMode::Dvr) continue;
+      for (int b = -1; b < blocks.block_count(); ++b) {
+        const Box3i owned = b < 0 ? Box3i{glm::ivec3(0), grid.dims} : blocks.owned(b);
+        const Box3i stored = b < 0 ? owned : blocks.stored(b, ghost_voxels(c.settings));
+        const VoxelBlock part(grid, stored, sample_field(field, grid, stored));
+        const MinMaxOctree octree(part);
+        detail::BlockCaster caster(part, &octree, owned, c.settings);
+        ASSERT_TRUE(caster.wide_lanes());
+        for (int y = 0; y < camera.height_px(); ++y) {
+          for (int x = 0; x < camera.width_px(); ++x) {
+            RenderStats wide_stats, narrow_stats;
+            caster.use_wide_lanes(true);
+            const Rgba wide = caster.cast(camera.ray(x, y), wide_stats);
+            caster.use_wide_lanes(false);
+            const Rgba narrow = caster.cast(camera.ray(x, y), narrow_stats);
+            ASSERT_EQ(std::memcmp(&wide, &narrow, sizeof(Rgba)), 0)
+                << view.name << ", " << c.name << ", block " << b << ", pixel " << x << "," << y;
+            ASSERT_EQ(wide_stats.samples, narrow_stats.samples);
+            rays += wide_stats.rays;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(rays, 10000u);
+}
+
 TEST(RenderSettings, RefusesBadThreadCountAndLattice) {
   const GridInfo grid = unit_cube_grid({8, 8, 8});
   const Box3i all{glm::ivec3(0), grid.dims};
