@@ -7,6 +7,12 @@ target_compile_options(deltacast_warnings INTERFACE
   $<$<BOOL:${DELTACAST_WERROR}>:-Werror>)
 add_library(deltacast::warnings ALIAS deltacast_warnings)
 
+# The renderer's exactness rests on every path evaluating a * b + c with the same two roundings
+# (the vector lanes, the scalar loops, the sample-run search): no fused multiply-adds, even when
+# a user builds with -march=native.
+add_library(deltacast_float INTERFACE)
+target_compile_options(deltacast_float INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
+
 # DELTACAST_FUZZ: clang's coverage instrumentation for libFuzzer on every deltacast target (the
 # fuzz executables in tests/fuzz link -fsanitize=fuzzer), always with the sanitizers below.
 option(DELTACAST_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; implies DELTACAST_SANITIZE)" OFF)
@@ -31,5 +37,5 @@ add_library(deltacast::sanitize ALIAS deltacast_sanitize)
 
 # Common settings of a deltacast library or executable target.
 function(deltacast_target_defaults target)
-  target_link_libraries(${target} PRIVATE deltacast::warnings deltacast::sanitize)
+  target_link_libraries(${target} PRIVATE deltacast::warnings deltacast::sanitize deltacast_float)
 endfunction()

@@ -29,7 +29,7 @@ struct RankFrameRecord {
   std::uint64_t fragments_sent = 0;
   std::uint64_t bytes_kept_local = 0;
   std::uint64_t local_image_px = 0;  // area of the bounding rectangle
-  std::uint64_t rays = 0;            // rays that met the rank's block
+  std::uint64_t rays = 0;            // rays with samples to visit in the rank's block
   std::uint64_t rays_cast = 0;       // rays traced (fewer than the pixels with adaptive sampling)
   std::uint64_t samples = 0;
   std::uint64_t gather_bytes = 0;    // sent to the root by the gather

@@ -76,7 +76,7 @@ struct RenderSettings {
 };
 
 struct RenderStats {
-  std::uint64_t rays = 0;     // rays that met the owned box
+  std::uint64_t rays = 0;     // rays with owned samples to visit (within the pixel's depths)
   std::uint64_t samples = 0;  // samples taken (volume reads of owned positions)
   // Rays traced: every pixel (or with adaptive the lattice points the subdivision asks for), less
   // those the octree's screen mask shows to be empty.

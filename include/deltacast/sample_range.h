@@ -43,6 +43,10 @@ struct SampleRun {
 
 // The samples k in [0, k_max] with lo <= position(k) < hi on every axis.
 SampleRun owned_samples(const SampleRay& ray, const glm::vec3& lo, const glm::vec3& hi);
+// The same restricted to k in [from, to]: the intersection with that range, found without a
+// search at an end whose sample already lies in the box.
+SampleRun owned_samples(const SampleRay& ray, const glm::vec3& lo, const glm::vec3& hi,
+                        std::int64_t from, std::int64_t to);
 
 // The index-space box of a block's owned voxels: [lo - 0.5, hi - 0.5).
 inline void owned_index_box(const Box3i& owned, glm::vec3* lo, glm::vec3* hi) {

@@ -357,31 +357,31 @@ std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64
 Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats, glm::vec2 depths) const {
   RaySetup r;
   if (!setup_ray(ray, voxels_.grid(), dt_, &r)) return {};
-  // The owned run of samples, decided from their float positions (sample_range.h).
-  const SampleRun run = owned_samples(r, box_lo_, box_hi_);
-  if (run.empty()) return {};
-  std::int64_t k_lo = run.begin, k_hi = run.end - 1;
-  ++stats.rays;
-  // A sample whose computed position lies in a node is within rounding of the ray's point at its
-  // t, so its t is within the node's depth range but for that rounding, which the two samples of
-  // margin cover; in iso mode the crossing after the last such sample is one sample further.
+  if (!(depths.x <= depths.y)) return {};
+  // The samples to visit: within the depths, if given, and owned (decided from their float
+  // positions, sample_range.h). A sample whose computed position lies in a node is within rounding
+  // of the ray's point at its t, so its t is within the node's depth range but for that rounding,
+  // which the two samples of margin cover; in iso mode the crossing after the last such sample is
+  // one sample further.
+  std::int64_t from = 0, to = r.k_max;
   if (std::isfinite(depths.x)) {
     const double first = std::floor((static_cast<double>(depths.x) - static_cast<double>(r.t0)) /
                                     static_cast<double>(r.dt)) -
                          2.0;
-    if (first > static_cast<double>(k_lo)) {
-      k_lo = first > static_cast<double>(k_hi) ? k_hi + 1 : static_cast<std::int64_t>(first);
-    }
+    if (first > static_cast<double>(to)) return {};
+    if (first > 0.0) from = static_cast<std::int64_t>(first);
   }
   if (std::isfinite(depths.y)) {
     const double last = std::ceil((static_cast<double>(depths.y) - static_cast<double>(r.t0)) /
                                   static_cast<double>(r.dt)) +
                         2.0;
-    if (last < static_cast<double>(k_hi)) {
-      k_hi = last < static_cast<double>(k_lo) ? k_lo - 1 : static_cast<std::int64_t>(last);
-    }
+    if (last < static_cast<double>(from)) return {};
+    if (last < static_cast<double>(to)) to = static_cast<std::int64_t>(last);
   }
-  if (k_hi < k_lo || !(depths.x <= depths.y)) return {};
+  const SampleRun run = owned_samples(r, box_lo_, box_hi_, from, to);
+  if (run.empty()) return {};
+  const std::int64_t k_lo = run.begin, k_hi = run.end - 1;
+  ++stats.rays;
 #if defined(__SSE2__)
   if (settings_.mode == RenderMode::Dvr) {
     // cast_dvr_lanes holds sample indices in 32 bits.

@@ -69,7 +69,9 @@ SampleRun owned_samples(const SampleRay& ray, const glm::vec3& lo, const glm::ve
       if (!(u >= lo[a] && u < hi[a])) return {};
       continue;
     }
-    const auto coord = [&](std::int64_t k) { return ray.position(k)[a]; };
+    // position(k)[a], the same operations on one axis.
+    const float ou = ray.u_origin[a], t0 = ray.t0, dt = ray.dt;
+    const auto coord = [=](std::int64_t k) { return ou + (t0 + static_cast<float>(k) * dt) * d; };
     // Real-arithmetic guess of the sample number where the coordinate reaches x.
     const auto guess = [&](float x) {
       return (static_cast<double>(x) - o - static_cast<double>(ray.t0) * dd) /
@@ -87,6 +89,24 @@ SampleRun owned_samples(const SampleRay& ray, const glm::vec3& lo, const glm::ve
     run.begin = std::max(run.begin, begin);
     run.end = std::min(run.end, end);
   }
+  if (run.empty()) return {};
+  return run;
+}
+
+SampleRun owned_samples(const SampleRay& ray, const glm::vec3& lo, const glm::vec3& hi,
+                        std::int64_t from, std::int64_t to) {
+  from = std::max<std::int64_t>(from, 0);
+  to = std::min(to, ray.k_max);
+  if (to < from) return {};
+  const auto in_box = [&](std::int64_t k) {
+    const glm::vec3 u = ray.position(k);
+    return u.x >= lo.x && u.y >= lo.y && u.z >= lo.z && u.x < hi.x && u.y < hi.y && u.z < hi.z;
+  };
+  // The owned samples are one run of k, so with both ends inside it so is everything between.
+  const bool first_in = in_box(from), last_in = in_box(to);
+  if (first_in && last_in) return {from, to + 1};
+  const SampleRun all = owned_samples(ray, lo, hi);
+  const SampleRun run{std::max(all.begin, from), std::min(all.end, to + 1)};
   if (run.empty()) return {};
   return run;
 }

@@ -78,6 +78,21 @@ TEST(SampleRange, RunsMatchBruteForceAndTileTheRay) {
         const SampleRun expected = scan(sr, lo, hi, &contiguous);
         ASSERT_TRUE(contiguous);
         const SampleRun got = owned_samples(sr, lo, hi);
+        // Restricted to a range: the intersection, however the range meets the run.
+        std::uniform_int_distribution<std::int64_t> pick(-3, sr.k_max + 3);
+        for (int trial = 0; trial < 6; ++trial) {
+          std::int64_t from = pick(rng), to = pick(rng);
+          if (trial == 0 && !expected.empty()) from = expected.begin + 1, to = expected.end - 2;
+          const SampleRun part = owned_samples(sr, lo, hi, from, to);
+          const std::int64_t first = std::max({expected.begin, from, std::int64_t{0}});
+          const std::int64_t last = std::min({expected.end, to + 1, sr.k_max + 1});
+          if (last <= first) {
+            EXPECT_TRUE(part.empty()) << from << " " << to;
+          } else {
+            EXPECT_EQ(part.begin, first) << from << " " << to;
+            EXPECT_EQ(part.end, last) << from << " " << to;
+          }
+        }
         ASSERT_EQ(got.empty(), expected.empty());
         if (!got.empty()) {
           EXPECT_EQ(got.begin, expected.begin);
