@@ -1,6 +1,10 @@
 // deltacast: every MPI rank is one node of a virtual Touchstone-Delta-style multicomputer.
 #include <mpi.h>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <algorithm>
 #include <cstddef>
 #include <cstdlib>
@@ -103,6 +107,13 @@ int prepare(deltacast::Communicator& comm, int argc, char** argv, deltacast::Opt
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // The per-frame buffers (local image, messages, the gathered frame) are freed and allocated
+  // again every frame; served from the heap rather than fresh mappings, their pages are not
+  // faulted in and zeroed anew each frame.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 128 << 20);
+#endif
   MPI_Init(&argc, &argv);
   int code = 0;
   try {

@@ -76,15 +76,61 @@ std::optional<glm::vec2> Camera::project(const glm::vec3& world) const {
 }
 
 Rect Camera::bounding_rect(const Box3f& box) const {
+  return bounding_rect(box, nullptr);
+}
+
+glm::vec2 Camera::depth_range(const Box3f& box) const {
+  glm::vec2 d;
+  bounding_rect(box, &d);
+  return d;
+}
+
+Rect Camera::bounding_rect(const Box3f& box, glm::vec2* depths) const {
   glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  float t_lo = std::numeric_limits<float>::max(), t_hi = -std::numeric_limits<float>::max();
+  bool behind = false;
   for (int c = 0; c < 8; ++c) {
     const glm::vec3 p((c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y,
                       (c & 4) ? box.hi.z : box.lo.z);
-    const auto s = project(p);
-    if (!s) return screen();
-    lo = glm::min(lo, *s);
-    hi = glm::max(hi, *s);
+    if (depths && spec_.orthographic) {
+      const float t = glm::dot(p - spec_.eye, forward_);
+      t_lo = std::min(t_lo, t);
+      t_hi = std::max(t_hi, t);
+    }
+    if (behind) continue;
+    // project(p), inline.
+    const glm::vec3 d = p - spec_.eye;
+    float px = glm::dot(d, right_);
+    float py = glm::dot(d, up_);
+    if (!spec_.orthographic) {
+      const float z = glm::dot(d, forward_);
+      if (!(z > 1e-6f)) {
+        behind = true;
+        if (!depths) break;
+        continue;
+      }
+      px /= z;
+      py /= z;
+    }
+    const glm::vec2 s((px / half_w_ + 1.0f) * 0.5f * static_cast<float>(spec_.width_px),
+                      (1.0f - py / half_h_) * 0.5f * static_cast<float>(spec_.height_px));
+    lo = glm::min(lo, s);
+    hi = glm::max(hi, s);
   }
+  if (depths) {
+    if (!spec_.orthographic) {
+      // The nearest point of the box, which need not be a corner, and a bound on the farthest:
+      // the centre's distance plus half the diagonal.
+      t_lo = glm::length(glm::clamp(spec_.eye, box.lo, box.hi) - spec_.eye);
+      t_hi =
+          glm::length(0.5f * (box.lo + box.hi) - spec_.eye) + 0.5f * glm::length(box.hi - box.lo);
+    }
+    // Relative slack for the rounding of these sums and of the rays' own positions.
+    const float slack =
+        1e-4f * (std::abs(t_lo) + std::abs(t_hi) + glm::length(box.hi - box.lo)) + 1e-6f;
+    *depths = {t_lo - slack, t_hi + slack};
+  }
+  if (behind) return screen();
   // Pixel x is covered when its centre x + 0.5 lies in [lo, hi]; one pixel of slack absorbs the
   // difference between projected corners and the rays actually cast.
   const float kMax = 1e9f;
@@ -94,25 +140,6 @@ Rect Camera::bounding_rect(const Box3f& box) const {
       static_cast<int>(std::floor(lo.x - 0.5f)) - 1, static_cast<int>(std::floor(lo.y - 0.5f)) - 1,
       static_cast<int>(std::ceil(hi.x - 0.5f)) + 2, static_cast<int>(std::ceil(hi.y - 0.5f)) + 2};
   return intersect(r, screen());
-}
-
-glm::vec2 Camera::depth_range(const Box3f& box) const {
-  float lo = std::numeric_limits<float>::max(), hi = -std::numeric_limits<float>::max();
-  for (int c = 0; c < 8; ++c) {
-    const glm::vec3 p((c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y,
-                      (c & 4) ? box.hi.z : box.lo.z);
-    const glm::vec3 d = p - spec_.eye;
-    const float t = spec_.orthographic ? glm::dot(d, forward_) : glm::length(d);
-    lo = std::min(lo, t);
-    hi = std::max(hi, t);
-  }
-  if (!spec_.orthographic) {
-    // The nearest point of the box, which need not be a corner.
-    lo = glm::length(glm::clamp(spec_.eye, box.lo, box.hi) - spec_.eye);
-  }
-  // Relative slack for the rounding of these sums and of the rays' own positions.
-  const float slack = 1e-4f * (std::abs(lo) + std::abs(hi) + glm::length(box.hi - box.lo)) + 1e-6f;
-  return {lo - slack, hi + slack};
 }
 
 glm::vec3 Camera::ordering_eye(const Box3f& scene) const {

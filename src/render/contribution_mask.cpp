@@ -16,17 +16,13 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
                                    const Rect& rect)
     : rect_(rect),
       w_(rect.width()),
-      marks_(static_cast<std::size_t>(rect.area()), 0),
-      depths_(static_cast<std::size_t>(rect.area()),
-              glm::vec2(std::numeric_limits<float>::infinity(),
-                        -std::numeric_limits<float>::infinity())),
+      near_(static_cast<std::size_t>(rect.area()), std::numeric_limits<float>::infinity()),
+      far_(static_cast<std::size_t>(rect.area()), -std::numeric_limits<float>::infinity()),
       sums_(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(rect.height() + 1), 0) {
   const RenderSettings& settings = caster.settings();
   if (settings.mode == RenderMode::Iso && settings.step_vox > 1.0f) {
-    std::fill(marks_.begin(), marks_.end(), std::uint8_t{1});
-    std::fill(
-        depths_.begin(), depths_.end(),
-        glm::vec2(-std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()));
+    std::fill(near_.begin(), near_.end(), -std::numeric_limits<float>::infinity());
+    std::fill(far_.begin(), far_.end(), std::numeric_limits<float>::infinity());
   } else {
     const MinMaxOctree& octree = *caster.octree();
     const GridInfo& grid = caster.grid();
@@ -37,17 +33,17 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
       const std::size_t offset = octree.node_offset(level, node);
       if (skip[offset] != 0) return;
       const Box3f box = octree.node_world_box(grid, level, node);
-      const Rect r = intersect(camera.bounding_rect(box), rect);
+      glm::vec2 d;
+      const Rect r = intersect(camera.bounding_rect(box, &d), rect);
       if (r.empty()) return;
       // Its children would mark about the same pixels when they all may contribute.
       if (level == 0 || r.area() <= kMarkWholeAreaPx || whole[offset] != 0) {
-        const glm::vec2 d = camera.depth_range(box);
         for (int y = r.y0; y < r.y1; ++y) {
-          const std::size_t row = index(r.x0, y);
-          std::fill_n(marks_.begin() + static_cast<std::ptrdiff_t>(row), r.width(),
-                      std::uint8_t{1});
-          for (std::size_t i = row; i < row + static_cast<std::size_t>(r.width()); ++i) {
-            depths_[i] = {std::min(depths_[i].x, d.x), std::max(depths_[i].y, d.y)};
+          float* near = near_.data() + index(r.x0, y);
+          float* far = far_.data() + index(r.x0, y);
+          for (int x = 0; x < r.width(); ++x) {
+            near[x] = std::min(near[x], d.x);
+            far[x] = std::max(far[x], d.y);
           }
         }
         return;
@@ -68,8 +64,9 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
   for (int y = 0; y < h; ++y) {
     int row = 0;
     for (int x = 0; x < w_; ++x) {
-      row += marks_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w_) +
-                    static_cast<std::size_t>(x)];
+      const std::size_t i =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(w_) + static_cast<std::size_t>(x);
+      row += near_[i] <= far_[i] ? 1 : 0;
       sums_[sum_index(x + 1, y + 1)] = sums_[sum_index(x + 1, y)] + row;
     }
   }

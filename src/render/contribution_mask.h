@@ -32,14 +32,14 @@ class ContributionMask {
 
   bool inside(int x, int y) const { return rect_.contains(x, y); }
   // Whether pixel (x, y) (global, inside the rect) may be non-empty.
-  bool marked(int x, int y) const { return marks_[index(x, y)] != 0; }
+  bool marked(int x, int y) const { return near_[index(x, y)] <= far_[index(x, y)]; }
   // Whether any pixel of [x0, x1) x [y0, y1) (global, clipped to the rect) is marked.
   bool any(int x0, int y0, int x1, int y1) const;
   // Marked pixels.
   std::int64_t count() const;
   // For a marked pixel, the depths [x, y] along its ray outside which no node that can contribute
   // lies; (-inf, inf) where the mask marks every pixel.
-  glm::vec2 depths(int x, int y) const { return depths_[index(x, y)]; }
+  glm::vec2 depths(int x, int y) const { return {near_[index(x, y)], far_[index(x, y)]}; }
 
  private:
   std::size_t index(int x, int y) const {
@@ -53,8 +53,8 @@ class ContributionMask {
 
   Rect rect_;
   int w_;
-  std::vector<std::uint8_t> marks_;
-  std::vector<glm::vec2> depths_;
+  // Per pixel, the depths; a pixel is marked when near <= far (unmarked: inf, -inf).
+  std::vector<float> near_, far_;
   std::vector<int> sums_;
 };
 
