@@ -14,11 +14,16 @@ namespace deltacast::detail {
 namespace {
 
 // The ray of pixel (x, y); not cast where the mask says it is exactly empty. Lattice points
-// outside the image rect are cast as they are.
+// outside the image rect are cast whole.
 Rgba cast_point(const Camera& camera, const BlockCaster& caster, const ContributionMask& mask,
                 int x, int y, RenderStats& stats) {
-  if (mask.inside(x, y) && !mask.marked(x, y)) return {};
+  const bool inside = mask.inside(x, y);
+  if (inside && !mask.marked(x, y)) return {};
   ++stats.rays_cast;
+  // With the octree on, the ray's samples outside its pixel's depths are skipped too.
+  if (inside && caster.settings().octree) {
+    return caster.cast(camera.ray(x, y), stats, mask.depths(x, y));
+  }
   return caster.cast(camera.ray(x, y), stats);
 }
 
