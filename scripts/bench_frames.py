@@ -8,7 +8,8 @@ Runs, for each rank count N, volume size S and mode M,
 
 and prints ms per frame: the mean of 'frame_wall_s' over frames 2..8 (the first frame builds the
 octree and warms caches) beside the mean over the same frames of the render phase's CPU time, max
-over ranks. It only runs the built binary.
+over ranks (with --threads, the render threads' CPU time included, and mpirun told not to bind
+the ranks to one core each). It only runs the built binary.
 
     scripts/bench_frames.py [--exe BUILD/src/app/deltacast] [--ranks 1,2,4,8] [--sizes 128,192]
                             [--modes iso,dvr] [--frames 8] [-- extra deltacast options]
@@ -24,7 +25,9 @@ import tempfile
 def run(exe, n, size, mode, frames, extra):
     with tempfile.TemporaryDirectory() as tmp:
         report = os.path.join(tmp, "r.json")
-        cmd = ["mpirun", "--oversubscribe", "-np", str(n), exe, "--volume", f"gaussian:{size}",
+        # Open MPI binds each rank to one core; render threads need the rank unbound.
+        binding = ["--bind-to", "none"] if any(x.startswith("--threads") for x in extra) else []
+        cmd = ["mpirun", "--oversubscribe", *binding, "-np", str(n), exe, "--volume", f"gaussian:{size}",
                "--image", "256x256", "--mode", mode, "--frames", str(frames), "--orbit", "5",
                "--no-output", "--report", report] + extra
         env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")

@@ -82,6 +82,9 @@ struct RenderStats {
   // those the octree's screen mask shows to be empty.
   std::uint64_t rays_cast = 0;
   std::uint64_t pixels = 0;  // pixels of the local image
+  // CPU seconds of the worker threads a render started (threads > 1), beside the calling
+  // thread's own, which the caller measures.
+  double worker_cpu_s = 0.0;
 };
 
 // The step between samples in world units.

@@ -238,6 +238,8 @@ FrameResult FramePipeline::render(const Camera& camera) {
       local.image = renderer_->render(camera, &render_stats);
     }
     rec.phase[static_cast<int>(Phase::Render)] = clock.elapsed();
+    // The render threads' CPU time besides this thread's (--threads > 1).
+    rec.phase[static_cast<int>(Phase::Render)].cpu_s += render_stats.worker_cpu_s;
   }
   rec.local_image_px = static_cast<std::uint64_t>(local.image.rect().area());
   rec.rays = render_stats.rays;

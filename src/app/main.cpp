@@ -1,12 +1,9 @@
 // deltacast: every MPI rank is one node of a virtual Touchstone-Delta-style multicomputer.
 #include <mpi.h>
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
@@ -15,6 +12,14 @@
 #include <span>
 #include <string>
 #include <vector>
+
+// After the standard headers, which define __GLIBC__.
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+#if defined(__linux__)
+#include <sched.h>
+#endif
 
 #include "deltacast/check.h"
 #include "deltacast/fault_communicator.h"
@@ -49,6 +54,29 @@ void remove_created_folders(std::vector<std::filesystem::path> folders) {
             [](const auto& a, const auto& b) { return a.native().size() > b.native().size(); });
   std::error_code ec;
   for (const auto& dir : folders) std::filesystem::remove(dir, ec);
+}
+
+// Open MPI binds each rank to one core by default, where render threads would take turns: one
+// line from rank 0 when some rank has fewer CPUs to run on than --threads (collective).
+void warn_if_threads_share_a_cpu(deltacast::Communicator& comm, int threads) {
+  if (threads <= 1) return;
+  std::uint64_t cpus = static_cast<std::uint64_t>(threads);
+#if defined(__linux__)
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0) {
+    cpus = static_cast<std::uint64_t>(CPU_COUNT(&set));
+  }
+#endif
+  cpus = comm.allreduce(cpus, deltacast::ReduceOp::Min);
+  if (comm.rank() == deltacast::kRoot && cpus < static_cast<std::uint64_t>(threads)) {
+    const std::string line = "deltacast: warning: --threads " + std::to_string(threads) +
+                             " but a rank may run on only " + std::to_string(cpus) +
+                             " CPU(s), so its threads take turns; mpirun binds each rank to a "
+                             "core unless given --bind-to none (or --map-by slot:PE=" +
+                             std::to_string(threads) + ")\n";
+    std::cerr.write(line.data(), static_cast<std::streamsize>(line.size()));
+  }
 }
 
 // Checks every rank can make before any work: the options, the decomposition, the output paths.
@@ -101,6 +129,7 @@ int prepare(deltacast::Communicator& comm, int argc, char** argv, deltacast::Opt
     if (comm.rank() == kRoot) std::cout << message << "\n";
     return 0;
   }
+  warn_if_threads_share_a_cpu(comm, options->render.threads);
   return -1;
 }
 

@@ -9,6 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include "deltacast/timers.h"
+
 namespace deltacast::detail {
 
 namespace {
@@ -180,14 +182,22 @@ void parallel_for(int count, int threads, const std::function<void(int, RenderSt
     for (int i = next++; i < count; i = next++) work(i, s);
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t)
-    pool.emplace_back(run, std::ref(local[static_cast<std::size_t>(t)]));
+  for (int t = 1; t < workers; ++t) {
+    pool.emplace_back(
+        [&](RenderStats& s) {
+          const double cpu0 = thread_cpu_seconds();
+          run(s);
+          s.worker_cpu_s += thread_cpu_seconds() - cpu0;
+        },
+        std::ref(local[static_cast<std::size_t>(t)]));
+  }
   run(local[0]);
   for (std::thread& t : pool) t.join();
   for (const RenderStats& s : local) {
     stats.rays += s.rays;
     stats.samples += s.samples;
     stats.rays_cast += s.rays_cast;
+    stats.worker_cpu_s += s.worker_cpu_s;
   }
 }
 

@@ -19,6 +19,13 @@ foreach(np IN ITEMS 1 4)
                          ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
 
+# --threads under mpirun: a warning when a rank is bound to fewer CPUs than its threads.
+add_test(NAME app_thread_binding
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/thread_binding_test.py
+                 --exe $<TARGET_FILE:deltacast> -- ${MPIEXEC_EXECUTABLE} ${DELTACAST_MPIEXEC_FLAGS})
+set_tests_properties(app_thread_binding PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS mpi
+                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
 # Keyframed camera paths: format, interpolation, frame times, malformed files.
 deltacast_add_unit_test(NAME camera_path_test SOURCES camera_path_test.cpp LIBS deltacast::app)
 target_compile_definitions(camera_path_test PRIVATE DELTACAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
