@@ -13,7 +13,6 @@
 // unit distance (world units); without it the renderer's default applies.
 #pragma once
 
-#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -93,15 +92,15 @@ class StepTable {
   // range of the transfer function. False for an empty or NaN range. O(1).
   bool transparent_over(float lo, float hi) const;
 
-  // Per entry i < entries(): 1 when entries i and i + 1 are both zero, so that every lookup that
-  // reads from entry i is exactly (0, 0, 0, 0) and adds nothing to a ray; else 0. Followed by 3
-  // bytes of padding, so that a 32-bit read at any entry stays inside.
-  const std::uint8_t* clear_pairs() const { return clear_pairs_.data(); }
+  // The entries i < clear_below() are the leading stretch of the table from which every lookup
+  // (reading entries i and i + 1) is exactly (0, 0, 0, 0), adding nothing to a ray: entries
+  // [0, clear_below()] are all zero. 0 when entries 0 and 1 are not both zero.
+  int clear_below() const { return clear_below_; }
 
  private:
   std::vector<glm::vec4> table_;     // entries + 1, the last one repeated
   std::vector<int> nonzero_before_;  // entries [0, i) that are not all zero
-  std::vector<std::uint8_t> clear_pairs_;
+  int clear_below_ = 0;
   float lo_ = 0.0f, scale_ = 1.0f, last_ = 0.0f;
 };
 

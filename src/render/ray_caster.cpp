@@ -541,7 +541,7 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
                dz = _mm_set1_ps(r.dir4[2]);
   const __m128 t0s = _mm_set1_ps(t0), dts = _mm_set1_ps(dt);
   const float* table = table_.data();
-  const std::uint8_t* clear_pairs = table_.clear_pairs();
+  const __m128i clear_below = _mm_set1_epi32(table_.clear_below());
   const __m128 t_lo = _mm_set1_ps(table_.index_lo()), t_scale = _mm_set1_ps(table_.index_scale());
   const __m128 t_last = _mm_set1_ps(table_.index_last()), one = _mm_set1_ps(1.0f);
   const float art = settings_.art_threshold;
@@ -594,10 +594,8 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
       _mm_store_ps(f, _mm_sub_ps(x, _mm_cvtepi32_ps(xi)));
       _mm_store_si128(reinterpret_cast<__m128i*>(e), xi);
       // Samples whose table entries are all zero add exactly nothing (acc + w * 0 == acc).
-      const unsigned clear = static_cast<unsigned>(clear_pairs[e[0]]) |
-                             static_cast<unsigned>(clear_pairs[e[1]]) << 1 |
-                             static_cast<unsigned>(clear_pairs[e[2]]) << 2 |
-                             static_cast<unsigned>(clear_pairs[e[3]]) << 3;
+      const unsigned clear = static_cast<unsigned>(
+          _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(clear_below, xi))));
       // The leading samples, in order, but for those that add nothing; j counts the samples
       // taken, up to the one that ends the ray.
       int j = m;
@@ -662,7 +660,7 @@ __attribute__((target("avx2"))) Rgba BlockCaster::cast_dvr_lanes8(const RaySetup
   const float* base = v.base;
   const float* table = table_.data();
   const int* flags = reinterpret_cast<const int*>(brick_skip_.data());
-  const int* clear_pairs = reinterpret_cast<const int*>(table_.clear_pairs());
+  const __m256i clear_below = _mm256_set1_epi32(table_.clear_below());
   const __m128 one = _mm_set1_ps(1.0f);
   const float art = settings_.art_threshold;
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -734,11 +732,8 @@ __attribute__((target("avx2"))) Rgba BlockCaster::cast_dvr_lanes8(const RaySetup
       __m256 x = _mm256_mul_ps(_mm256_sub_ps(value, t_lo), t_scale);
       x = _mm256_min_ps(t_last, _mm256_max_ps(zero, x));
       const __m256i xi = _mm256_cvttps_epi32(x);
-      const __m256i cleared =
-          _mm256_and_si256(_mm256_i32gather_epi32(clear_pairs, xi, 1), low_byte);
-      const unsigned clear = ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(
-                                 _mm256_cmpeq_epi32(cleared, _mm256_setzero_si256())))) &
-                             0xffu;
+      const unsigned clear = static_cast<unsigned>(
+          _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(clear_below, xi))));
       alignas(32) float f[8];
       alignas(32) std::int32_t e[8];
       _mm256_store_ps(f, _mm256_sub_ps(x, _mm256_cvtepi32_ps(xi)));

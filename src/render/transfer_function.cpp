@@ -151,10 +151,11 @@ StepTable::StepTable(const TransferFunction& tf, float step_world, float unit_di
   // Interpolating at the last entry reads it twice with weight 0 on the second, as before the
   // copy existed, so results are unchanged.
   table_.push_back(table_.back());
-  clear_pairs_.assign(static_cast<std::size_t>(entries) + 3, 0);
-  for (std::size_t i = 0; i < static_cast<std::size_t>(entries); ++i) {
-    clear_pairs_[i] = table_[i] == glm::vec4(0.0f) && table_[i + 1] == glm::vec4(0.0f) ? 1 : 0;
-  }
+  const auto zero = [this](int i) {
+    return table_[static_cast<std::size_t>(i)] == glm::vec4(0.0f);
+  };
+  clear_below_ = 0;
+  while (clear_below_ < entries && zero(clear_below_) && zero(clear_below_ + 1)) ++clear_below_;
 }
 
 bool StepTable::transparent_over(float lo, float hi) const {

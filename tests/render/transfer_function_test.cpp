@@ -62,9 +62,8 @@ TEST(StepTable, ZeroOpacityStaysExactlyZero) {
   EXPECT_GT(t.lookup(0.5f).a, 0.0f);
 }
 
-TEST(StepTable, ClearPairsMarkExactlyTheEntriesWhoseLookupsAreZero) {
-  // Transparent below 0.1 and in a gap between 0.5 and 0.6 (away from the control points there
-  // interpolation between two zero entries is zero, next to them it is not).
+TEST(StepTable, ClearBelowIsTheLeadingStretchOfZeroLookups) {
+  // Transparent below 0.1 (and in a gap between 0.5 and 0.6, which is not leading).
   const TransferFunction tf({{0.0f, {0.1f, 0.2f, 0.6f, 0.0f}},
                              {0.1f, {0.1f, 0.2f, 0.6f, 0.0f}},
                              {0.3f, {0.9f, 0.5f, 0.1f, 0.5f}},
@@ -73,25 +72,25 @@ TEST(StepTable, ClearPairsMarkExactlyTheEntriesWhoseLookupsAreZero) {
                              {1.0f, {1.0f, 1.0f, 1.0f, 0.9f}}},
                             "gap");
   const StepTable t(tf, 0.01f, 0.02f, 256);
-  int clear = 0, open = 0;
+  ASSERT_GT(t.clear_below(), 0);
+  int clear = 0;
   for (int i = 0; i <= 20000; ++i) {
     const float v = -0.1f + 1.2f * static_cast<float>(i) / 20000.0f;
-    const bool zero = t.lookup(v) == glm::vec4(0.0f);
-    const int entry = t.entry(v).i;
-    if (t.clear_pairs()[entry] != 0) {
-      ASSERT_TRUE(zero) << "value " << v << " entry " << entry;
+    if (t.entry(v).i < t.clear_below()) {
+      ASSERT_EQ(t.lookup(v), glm::vec4(0.0f)) << "value " << v;
       ++clear;
-    } else {
-      ++open;
     }
   }
-  // Both transparent stretches are found (and the opaque ones are not).
-  EXPECT_NE(t.clear_pairs()[t.entry(0.05f).i], 0);
-  EXPECT_NE(t.clear_pairs()[t.entry(0.55f).i], 0);
-  EXPECT_EQ(t.clear_pairs()[t.entry(0.3f).i], 0);
-  EXPECT_EQ(t.clear_pairs()[t.entry(0.8f).i], 0);
   EXPECT_GT(clear, 3000);
-  EXPECT_GT(open, 10000);
+  // The stretch is the longest: from entry clear_below() a lookup can be non-zero.
+  const float next = t.index_lo() + static_cast<float>(t.clear_below()) / t.index_scale();
+  EXPECT_GT(t.lookup(next + 0.75f / t.index_scale()).a, 0.0f);
+  // And none for a table that starts opaque.
+  const StepTable opaque(
+      TransferFunction({{0.0f, {1.0f, 1.0f, 1.0f, 0.5f}}, {1.0f, {1.0f, 1.0f, 1.0f, 0.5f}}},
+                       "opaque"),
+      0.01f, 0.02f, 64);
+  EXPECT_EQ(opaque.clear_below(), 0);
 }
 
 }  // namespace
