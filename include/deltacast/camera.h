@@ -53,13 +53,11 @@ class Camera {
   // Pixels whose ray may meet the box: the bounding rectangle of its projection, grown by one pixel
   // and clipped to the screen. The whole screen when part of the box is behind a perspective eye.
   Rect bounding_rect(const Box3f& box) const;
-  // The same, and depth_range(box) in *depths, from one pass over the corners.
+  // The same, and in *depths the distances t along a ray (from its origin, in world units) at
+  // which any pixel's ray can be inside the box, as [x, y]: the box's nearest distance from a
+  // perspective eye and a bound on its farthest, or its corners' extent along an orthographic
+  // view. Conservative, with slack for rounding.
   Rect bounding_rect(const Box3f& box, glm::vec2* depths) const;
-
-  // The distances t along a ray (from its origin, in world units) at which any pixel's ray can be
-  // inside the box, as [x, y]: the box's nearest and farthest distance from a perspective eye, or
-  // its corners' extent along an orthographic view. Conservative, with slack for rounding.
-  glm::vec2 depth_range(const Box3f& box) const;
 
   // A point standing in for the eye when ordering blocks front to back: the eye itself, or for an
   // orthographic camera a point far behind the screen along the view direction.

@@ -85,6 +85,14 @@ struct RenderStats {
   // CPU seconds of the worker threads a render started (threads > 1), beside the calling
   // thread's own, which the caller measures.
   double worker_cpu_s = 0.0;
+
+  void add(const RenderStats& o) {
+    rays += o.rays;
+    samples += o.samples;
+    rays_cast += o.rays_cast;
+    pixels += o.pixels;
+    worker_cpu_s += o.worker_cpu_s;
+  }
 };
 
 // The step between samples in world units.

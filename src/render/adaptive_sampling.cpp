@@ -1,6 +1,7 @@
 #include "adaptive_sampling.h"
 
 #include "contribution_mask.h"
+#include "workers.h"
 
 #include <algorithm>
 #include <atomic>
@@ -8,8 +9,6 @@
 #include <functional>
 #include <thread>
 #include <vector>
-
-#include "deltacast/timers.h"
 
 namespace deltacast::detail {
 
@@ -171,34 +170,14 @@ int floor_div(int a, int b) {
   return a >= 0 ? a / b : -((-a + b - 1) / b);
 }
 
-// Runs work(i, stats) for i in [0, count) on `threads` workers, handing out one i at a time, and
-// adds up the workers' stats.
+// Runs work(i, stats) for i in [0, count) on `threads` workers, handing out one i at a time.
 void parallel_for(int count, int threads, const std::function<void(int, RenderStats&)>& work,
                   RenderStats& stats) {
   std::atomic<int> next{0};
-  const int workers = std::max(1, std::min(threads, count));
-  std::vector<RenderStats> local(static_cast<std::size_t>(workers));
   const auto run = [&](RenderStats& s) {
     for (int i = next++; i < count; i = next++) work(i, s);
   };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t) {
-    pool.emplace_back(
-        [&](RenderStats& s) {
-          const double cpu0 = thread_cpu_seconds();
-          run(s);
-          s.worker_cpu_s += thread_cpu_seconds() - cpu0;
-        },
-        std::ref(local[static_cast<std::size_t>(t)]));
-  }
-  run(local[0]);
-  for (std::thread& t : pool) t.join();
-  for (const RenderStats& s : local) {
-    stats.rays += s.rays;
-    stats.samples += s.samples;
-    stats.rays_cast += s.rays_cast;
-    stats.worker_cpu_s += s.worker_cpu_s;
-  }
+  run_workers(std::min(threads, count), run, stats);
 }
 
 }  // namespace

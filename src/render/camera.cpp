@@ -79,12 +79,6 @@ Rect Camera::bounding_rect(const Box3f& box) const {
   return bounding_rect(box, nullptr);
 }
 
-glm::vec2 Camera::depth_range(const Box3f& box) const {
-  glm::vec2 d;
-  bounding_rect(box, &d);
-  return d;
-}
-
 Rect Camera::bounding_rect(const Box3f& box, glm::vec2* depths) const {
   glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
   float t_lo = std::numeric_limits<float>::max(), t_hi = -std::numeric_limits<float>::max();

@@ -23,7 +23,7 @@ namespace deltacast::detail {
 // a larger step in iso mode that argument fails, and the mask marks every pixel. Kept as per-pixel
 // marks and a summed-area table for O(1) box queries. Needs caster.octree().
 //
-// Per marked pixel it also keeps the depths (Camera::depth_range) between which its ray can be
+// Per marked pixel it also keeps the depths (Camera::bounding_rect) between which its ray can be
 // inside one of those nodes: the samples before and after lie in skippable nodes only, so a ray
 // may start and end there (BlockCaster::cast) with the same result.
 class ContributionMask {

@@ -17,7 +17,7 @@
 #include "adaptive_sampling.h"
 #include "block_caster.h"
 #include "contribution_mask.h"
-#include "deltacast/timers.h"
+#include "workers.h"
 
 namespace deltacast {
 
@@ -899,26 +899,7 @@ void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
       }
     }
   };
-  const int workers = std::min(threads, rect.height());
-  std::vector<RenderStats> local(static_cast<std::size_t>(workers));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t) {
-    pool.emplace_back(
-        [&](RenderStats& s) {
-          const double cpu0 = thread_cpu_seconds();
-          work(s);
-          s.worker_cpu_s += thread_cpu_seconds() - cpu0;
-        },
-        std::ref(local[static_cast<std::size_t>(t)]));
-  }
-  work(local[0]);
-  for (std::thread& t : pool) t.join();
-  for (const RenderStats& s : local) {
-    stats.rays += s.rays;
-    stats.samples += s.samples;
-    stats.rays_cast += s.rays_cast;
-    stats.worker_cpu_s += s.worker_cpu_s;
-  }
+  detail::run_workers(std::min(threads, rect.height()), work, stats);
 }
 
 // One frame of `caster`'s block seen by `camera`.
@@ -938,13 +919,7 @@ Image render_image(const Camera& camera, const detail::BlockCaster& caster, cons
     if (settings.octree) mask.emplace(camera, caster, rect);
     cast_rows(camera, caster, mask ? &*mask : nullptr, settings.threads, image, local);
   }
-  if (stats) {
-    stats->rays += local.rays;
-    stats->samples += local.samples;
-    stats->rays_cast += local.rays_cast;
-    stats->pixels += local.pixels;
-    stats->worker_cpu_s += local.worker_cpu_s;
-  }
+  if (stats) stats->add(local);
   return image;
 }
 

@@ -1,0 +1,37 @@
+// Internal to deltacast::render: the threads of one render.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <functional>
+#include <thread>
+#include <vector>
+
+#include "deltacast/ray_caster.h"
+#include "deltacast/timers.h"
+
+namespace deltacast::detail {
+
+// Runs work(stats) on `workers` threads, the calling one among them, each with stats of its own,
+// and adds those into `stats`, with the CPU time of the threads started here in worker_cpu_s (the
+// calling thread's own is its caller's to measure). `work` shares out the items itself.
+template <class Work>
+void run_workers(int workers, const Work& work, RenderStats& stats) {
+  workers = std::max(workers, 1);
+  std::vector<RenderStats> local(static_cast<std::size_t>(workers));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < workers; ++t) {
+    pool.emplace_back(
+        [&work](RenderStats& s) {
+          const double cpu0 = thread_cpu_seconds();
+          work(s);
+          s.worker_cpu_s += thread_cpu_seconds() - cpu0;
+        },
+        std::ref(local[static_cast<std::size_t>(t)]));
+  }
+  work(local[0]);
+  for (std::thread& t : pool) t.join();
+  for (const RenderStats& s : local) stats.add(s);
+}
+
+}  // namespace deltacast::detail
