@@ -45,6 +45,11 @@ class Camera {
   glm::vec3 forward() const { return forward_; }
 
   Ray ray(int x, int y) const;
+  // For a perspective camera, ray(x, y).dir before it is normalised: forward + sx right + sy up,
+  // the same line from the eye.
+  glm::vec3 heading(int x, int y) const {
+    return forward_ + screen_x(x) * right_ + screen_y(y) * up_;
+  }
 
   // Continuous screen position of a world point (pixel centres at +0.5), or nothing when the point
   // is not in front of a perspective eye.
@@ -68,6 +73,17 @@ class Camera {
   glm::vec3 forward_{0.0f}, right_{0.0f}, up_{0.0f};
   float half_h_ = 0.0f;  // tan(fovy/2) or ortho_height/2
   float half_w_ = 0.0f;
+
+  // Pixel column x's and row y's offsets on the image plane at unit distance (or, orthographic,
+  // in world units), as ray() takes them.
+  float screen_x(int x) const {
+    return (2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(spec_.width_px) - 1.0f) *
+           half_w_;
+  }
+  float screen_y(int y) const {
+    return (1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(spec_.height_px)) *
+           half_h_;
+  }
 };
 
 // The camera of frame `frame` of an orbit: the eye turned by frame * degrees_per_frame about the

@@ -49,11 +49,7 @@ Camera::Camera(const CameraSpec& spec) : spec_(spec) {
 }
 
 Ray Camera::ray(int x, int y) const {
-  const float sx =
-      (2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(spec_.width_px) - 1.0f) * half_w_;
-  const float sy =
-      (1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(spec_.height_px)) *
-      half_h_;
+  const float sx = screen_x(x), sy = screen_y(y);
   if (spec_.orthographic) {
     return {spec_.eye + sx * right_ + sy * up_, forward_};
   }

@@ -1,8 +1,13 @@
 #include "contribution_mask.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <limits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace deltacast::detail {
 
@@ -11,6 +16,98 @@ namespace {
 // conservative, and cheaper than projecting its children).
 constexpr std::int64_t kMarkWholeAreaPx = 16;
 }  // namespace
+
+void ContributionMask::mark_rect(const Mark& m) {
+  for (int y = m.rect.y0; y < m.rect.y1; ++y) {
+    float* near = near_.data() + index(m.rect.x0, y);
+    float* far = far_.data() + index(m.rect.x0, y);
+    for (int x = 0; x < m.rect.width(); ++x) {
+      near[x] = std::min(near[x], m.depths.x);
+      far[x] = std::max(far[x], m.depths.y);
+    }
+  }
+}
+
+// Perspective: each pixel of a node's rectangle is marked only where its own ray meets the node
+// (a slab test against the box grown by a hundredth of a voxel, far more than the rounding that
+// separates a sample's computed position from the ray's point), with the depths of that stretch.
+// The nodes go nearest first, and a pixel whose depths already reach past the node's depth range
+// on both sides is not tested again.
+void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
+                                 std::vector<Mark>& marks) {
+  // Per pixel: 1 / heading per axis (a zero component's a huge number of its sign, so the slab
+  // test keeps a ray lying inside the slab and drops one outside) and |heading|, the factor from
+  // the heading's parameter to the distance t along the normalised ray.
+  const std::size_t px = near_.size();
+  std::vector<float> ray_data(4 * px);
+  float* const ix = ray_data.data();
+  float* const iy = ix + px;
+  float* const iz = iy + px;
+  float* const len = iz + px;
+  for (int y = rect_.y0; y < rect_.y1; ++y) {
+    for (int x = rect_.x0; x < rect_.x1; ++x) {
+      const glm::vec3 h = camera.heading(x, y);
+      const std::size_t i = index(x, y);
+      const auto inverse = [](float c) { return c != 0.0f ? 1.0f / c : std::copysign(1e30f, c); };
+      ix[i] = inverse(h.x);
+      iy[i] = inverse(h.y);
+      iz[i] = inverse(h.z);
+      len[i] = glm::length(h);
+    }
+  }
+  const glm::vec3 eye = camera.spec().eye;
+  const glm::vec3 grow = 0.01f * glm::abs(grid.spacing);
+  std::sort(marks.begin(), marks.end(),
+            [](const Mark& a, const Mark& b) { return a.depths.x < b.depths.x; });
+  for (const Mark& m : marks) {
+    const glm::vec3 lo = m.box.lo - grow - eye, hi = m.box.hi + grow - eye;
+    for (int y = m.rect.y0; y < m.rect.y1; ++y) {
+      const std::size_t row = index(m.rect.x0, y);
+      const auto count = static_cast<std::size_t>(m.rect.width());
+      float* const near = near_.data() + row;
+      float* const far = far_.data() + row;
+      std::size_t i = 0;
+#if defined(__SSE2__)
+      const __m128 lx = _mm_set1_ps(lo.x), ly = _mm_set1_ps(lo.y), lz = _mm_set1_ps(lo.z);
+      const __m128 hx = _mm_set1_ps(hi.x), hy = _mm_set1_ps(hi.y), hz = _mm_set1_ps(hi.z);
+      const __m128 dn = _mm_set1_ps(m.depths.x), df = _mm_set1_ps(m.depths.y);
+      for (; i + 4 <= count; i += 4) {
+        const __m128 n = _mm_loadu_ps(near + i), f = _mm_loadu_ps(far + i);
+        if (_mm_movemask_ps(_mm_and_ps(_mm_cmple_ps(n, dn), _mm_cmpge_ps(f, df))) == 0xf) continue;
+        // The same operations as the scalar loop below, four pixels at once.
+        const __m128 a = _mm_loadu_ps(ix + row + i), b = _mm_loadu_ps(iy + row + i),
+                     c = _mm_loadu_ps(iz + row + i), l = _mm_loadu_ps(len + row + i);
+        const __m128 ax = _mm_mul_ps(lx, a), bx = _mm_mul_ps(hx, a);
+        const __m128 ay = _mm_mul_ps(ly, b), by = _mm_mul_ps(hy, b);
+        const __m128 az = _mm_mul_ps(lz, c), bz = _mm_mul_ps(hz, c);
+        const __m128 s0 =
+            _mm_max_ps(_mm_max_ps(_mm_min_ps(ax, bx), _mm_min_ps(ay, by)), _mm_min_ps(az, bz));
+        const __m128 s1 =
+            _mm_min_ps(_mm_min_ps(_mm_max_ps(ax, bx), _mm_max_ps(ay, by)), _mm_max_ps(az, bz));
+        const __m128 hit = _mm_and_ps(_mm_cmple_ps(s0, s1), _mm_cmpge_ps(s1, _mm_setzero_ps()));
+        const __m128 t0 = _mm_mul_ps(s0, l), t1 = _mm_mul_ps(s1, l);
+        _mm_storeu_ps(near + i,
+                      _mm_or_ps(_mm_and_ps(hit, _mm_min_ps(n, t0)), _mm_andnot_ps(hit, n)));
+        _mm_storeu_ps(far + i,
+                      _mm_or_ps(_mm_and_ps(hit, _mm_max_ps(f, t1)), _mm_andnot_ps(hit, f)));
+      }
+#endif
+      for (; i < count; ++i) {
+        if (near[i] <= m.depths.x && far[i] >= m.depths.y) continue;
+        const std::size_t p = row + i;
+        const float ax = lo.x * ix[p], bx = hi.x * ix[p];
+        const float ay = lo.y * iy[p], by = hi.y * iy[p];
+        const float az = lo.z * iz[p], bz = hi.z * iz[p];
+        const float s0 = std::max(std::max(std::min(ax, bx), std::min(ay, by)), std::min(az, bz));
+        const float s1 = std::min(std::min(std::max(ax, bx), std::max(ay, by)), std::max(az, bz));
+        if (s0 <= s1 && s1 >= 0.0f) {
+          near[i] = std::min(near[i], s0 * len[p]);
+          far[i] = std::max(far[i], s1 * len[p]);
+        }
+      }
+    }
+  }
+}
 
 ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& caster,
                                    const Rect& rect)
@@ -28,24 +125,18 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
     const GridInfo& grid = caster.grid();
     const std::vector<std::uint8_t>& skip = caster.skippable();
     const std::vector<std::uint8_t>& whole = caster.whole();
-    // Descend from the root only into nodes that may contribute.
+    // Descend from the root only into nodes that may contribute, collecting those to mark.
+    std::vector<Mark> marks;
     const std::function<void(int, glm::ivec3)> visit = [&](int level, glm::ivec3 node) {
       const std::size_t offset = octree.node_offset(level, node);
       if (skip[offset] != 0) return;
-      const Box3f box = octree.node_world_box(grid, level, node);
-      glm::vec2 d;
-      const Rect r = intersect(camera.bounding_rect(box, &d), rect);
-      if (r.empty()) return;
+      Mark m;
+      m.box = octree.node_world_box(grid, level, node);
+      m.rect = intersect(camera.bounding_rect(m.box, &m.depths), rect);
+      if (m.rect.empty()) return;
       // Its children would mark about the same pixels when they all may contribute.
-      if (level == 0 || r.area() <= kMarkWholeAreaPx || whole[offset] != 0) {
-        for (int y = r.y0; y < r.y1; ++y) {
-          float* near = near_.data() + index(r.x0, y);
-          float* far = far_.data() + index(r.x0, y);
-          for (int x = 0; x < r.width(); ++x) {
-            near[x] = std::min(near[x], d.x);
-            far[x] = std::max(far[x], d.y);
-          }
-        }
+      if (level == 0 || m.rect.area() <= kMarkWholeAreaPx || whole[offset] != 0) {
+        marks.push_back(m);
         return;
       }
       const glm::ivec3 n = octree.node_counts(level - 1);
@@ -59,6 +150,12 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
       }
     };
     visit(octree.levels() - 1, glm::ivec3(0));
+    if (camera.spec().orthographic) {
+      // Every pixel of a node's rectangle, with the node's depth range.
+      for (const Mark& m : marks) mark_rect(m);
+    } else {
+      mark_rays(camera, grid, marks);
+    }
   }
   const int h = rect.height();
   for (int y = 0; y < h; ++y) {

@@ -23,9 +23,12 @@ namespace deltacast::detail {
 // a larger step in iso mode that argument fails, and the mask marks every pixel. Kept as per-pixel
 // marks and a summed-area table for O(1) box queries. Needs caster.octree().
 //
-// Per marked pixel it also keeps the depths (Camera::bounding_rect) between which its ray can be
-// inside one of those nodes: the samples before and after lie in skippable nodes only, so a ray
-// may start and end there (BlockCaster::cast) with the same result.
+// With a perspective camera a pixel of those rectangles is marked only where its own ray meets
+// one of the nodes (grown by a hundredth of a voxel); with an orthographic one, every pixel of
+// them. Per marked pixel the mask also keeps the depths between which its ray can be inside one
+// of those nodes (the ray's own stretches, or the nodes' depth ranges, Camera::bounding_rect):
+// the samples before and after lie in skippable nodes only, so a ray may start and end there
+// (BlockCaster::cast, with two samples of margin) with the same result.
 class ContributionMask {
  public:
   ContributionMask(const Camera& camera, const BlockCaster& caster, const Rect& rect);
@@ -50,6 +53,14 @@ class ContributionMask {
     return static_cast<std::size_t>(y) * static_cast<std::size_t>(w_ + 1) +
            static_cast<std::size_t>(x);
   }
+
+  struct Mark {  // a node to mark: its world box, screen rectangle and depth range
+    Box3f box;
+    Rect rect;
+    glm::vec2 depths;
+  };
+  void mark_rect(const Mark& m);
+  void mark_rays(const Camera& camera, const GridInfo& grid, std::vector<Mark>& marks);
 
   Rect rect_;
   int w_;
