@@ -525,6 +525,35 @@ bool BlockCaster::add_crossing(const RaySetup& r, std::int64_t k, bool prev_know
 }
 
 #if defined(__SSE2__)
+namespace {
+
+// The accumulation of a batch of samples (cast_dvr_lanes and cast_dvr_lanes8): the leading m,
+// in order, but for those marked in `clear`, which add nothing; sample b's table entries are e[b]
+// and e[b] + 1 with weight f[b] (StepTable::lookup). Returns the samples taken: m, or up to the one
+// whose opacity reached `art`, which sets *done.
+inline int accumulate_leading(const StepTable& table, const std::int32_t* e, const float* f, int m,
+                              unsigned clear, float art, __m128* acc, bool* done) {
+  const __m128 one = _mm_set1_ps(1.0f);
+  __m128 a = *acc;
+  int taken = m;
+  for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
+    const int b = __builtin_ctz(todo);
+    const float* p = table.data() + 4 * static_cast<std::ptrdiff_t>(e[b]);
+    const __m128 lo = _mm_loadu_ps(p), hi = _mm_loadu_ps(p + 4);
+    const __m128 s = _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f[b]), _mm_sub_ps(hi, lo)));
+    a = _mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(a, a, 0xff)), s));
+    if (_mm_cvtss_f32(_mm_shuffle_ps(a, a, 0xff)) >= art) {
+      *done = true;
+      taken = b + 1;
+      break;
+    }
+  }
+  *acc = a;
+  return taken;
+}
+
+}  // namespace
+
 // Samples go four at a time, sample k + j in lane j: their positions, cells, bricks, reads and
 // table entries do not depend on the accumulator, so they are computed together, four
 // independent chains in the same instructions, and then accumulated in sample order with the
@@ -540,10 +569,9 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
   const __m128 dx = _mm_set1_ps(r.dir4[0]), dy = _mm_set1_ps(r.dir4[1]),
                dz = _mm_set1_ps(r.dir4[2]);
   const __m128 t0s = _mm_set1_ps(t0), dts = _mm_set1_ps(dt);
-  const float* table = table_.data();
   const __m128i clear_below = _mm_set1_epi32(table_.clear_below());
   const __m128 t_lo = _mm_set1_ps(table_.index_lo()), t_scale = _mm_set1_ps(table_.index_scale());
-  const __m128 t_last = _mm_set1_ps(table_.index_last()), one = _mm_set1_ps(1.0f);
+  const __m128 t_last = _mm_set1_ps(table_.index_last());
   const float art = settings_.art_threshold;
   const bool skipping = skipping_;
   // k fits 32 bits (cast() checks), so converting it from 32 bits gives the same float.
@@ -596,21 +624,7 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
       // Samples whose table entries are all zero add exactly nothing (acc + w * 0 == acc).
       const unsigned clear = static_cast<unsigned>(
           _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(clear_below, xi))));
-      // The leading samples, in order, but for those that add nothing; j counts the samples
-      // taken, up to the one that ends the ray.
-      int j = m;
-      for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
-        const int b = __builtin_ctz(todo);
-        const float* p = table + 4 * static_cast<std::ptrdiff_t>(e[b]);
-        const __m128 lo = _mm_loadu_ps(p), hi = _mm_loadu_ps(p + 4);
-        const __m128 s = _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f[b]), _mm_sub_ps(hi, lo)));
-        acc = _mm_add_ps(acc, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(acc, acc, 0xff)), s));
-        if (_mm_cvtss_f32(_mm_shuffle_ps(acc, acc, 0xff)) >= art) {
-          done = true;
-          j = b + 1;
-          break;
-        }
-      }
+      const int j = accumulate_leading(table_, e, f, m, clear, art, &acc, &done);
       taken += static_cast<std::uint64_t>(j);
       k += j;
     }
@@ -658,10 +672,8 @@ __attribute__((target("avx2"))) Rgba BlockCaster::cast_dvr_lanes8(const RaySetup
                t_scale = _mm256_set1_ps(table_.index_scale()),
                t_last = _mm256_set1_ps(table_.index_last());
   const float* base = v.base;
-  const float* table = table_.data();
   const int* flags = reinterpret_cast<const int*>(brick_skip_.data());
   const __m256i clear_below = _mm256_set1_epi32(table_.clear_below());
-  const __m128 one = _mm_set1_ps(1.0f);
   const float art = settings_.art_threshold;
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const __m256i k_hi8 = _mm256_set1_epi32(static_cast<std::int32_t>(k_hi));
@@ -738,21 +750,7 @@ __attribute__((target("avx2"))) Rgba BlockCaster::cast_dvr_lanes8(const RaySetup
       alignas(32) std::int32_t e[8];
       _mm256_store_ps(f, _mm256_sub_ps(x, _mm256_cvtepi32_ps(xi)));
       _mm256_store_si256(reinterpret_cast<__m256i*>(e), xi);
-      // The leading samples, in order, but for those that add nothing; j counts the samples
-      // taken, up to the one that ends the ray.
-      int j = m;
-      for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
-        const int b = __builtin_ctz(todo);
-        const float* p = table + 4 * static_cast<std::ptrdiff_t>(e[b]);
-        const __m128 lo = _mm_loadu_ps(p), hi = _mm_loadu_ps(p + 4);
-        const __m128 s = _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f[b]), _mm_sub_ps(hi, lo)));
-        acc = _mm_add_ps(acc, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(acc, acc, 0xff)), s));
-        if (_mm_cvtss_f32(_mm_shuffle_ps(acc, acc, 0xff)) >= art) {
-          done = true;
-          j = b + 1;
-          break;
-        }
-      }
+      const int j = accumulate_leading(table_, e, f, m, clear, art, &acc, &done);
       taken += static_cast<std::uint64_t>(j);
       k += j;
     }
