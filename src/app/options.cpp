@@ -216,7 +216,9 @@ ParseResult parse_options(int argc, const char* const* argv) {
   app.add_option("--adaptive-lattice", o.render.adaptive_lattice_px,
                  "coarse triangle lattice spacing in pixels, a power of two in [1, 64]")
       ->capture_default_str();
-  app.add_option("--threads", o.render.threads, "render threads per rank")->capture_default_str();
+  app.add_option("--threads", o.render.threads,
+                 "render threads per rank (under mpirun also give --bind-to none)")
+      ->capture_default_str();
   app.add_option("--region", o.region_px, "side of the square compositing regions in pixels")
       ->capture_default_str();
   app.add_option("--assign", assign,
