@@ -621,7 +621,7 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
       alignas(16) std::int32_t e[4];
       _mm_store_ps(f, _mm_sub_ps(x, _mm_cvtepi32_ps(xi)));
       _mm_store_si128(reinterpret_cast<__m128i*>(e), xi);
-      // Samples whose table entries are all zero add exactly nothing (acc + w * 0 == acc).
+      // Samples in the table's leading zero stretch add exactly nothing (acc + w * 0 == acc).
       const unsigned clear = static_cast<unsigned>(
           _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(clear_below, xi))));
       const int j = accumulate_leading(table_, e, f, m, clear, art, &acc, &done);
