@@ -66,6 +66,10 @@ class Communicator {
   // True when now() is a simulated clock (SMPI): the network phases' times are then the
   // simulated machine's, and the host's real time cannot be used for anything (no threads).
   virtual bool clock_is_simulated() const { return false; }
+  // The simulated time (>= 0) a node's processor spends on each message exchange() receives.
+  // Nothing for MPI and serial, whose receives cost what they cost; under SMPI the receiver's
+  // clock advances by `seconds` as each of them completes.
+  virtual void set_simulated_receive_overhead(double seconds);
 
   void barrier();
 

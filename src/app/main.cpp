@@ -186,6 +186,7 @@ int main(int argc, char** argv) {
     code = prepare(*comm, argc, argv, &options, &created);
     if (code < 0) {
       try {
+        comm->set_simulated_receive_overhead(options.machine.receive_overhead_s);
         deltacast::run_frames(*comm, options, std::cout);
         code = 0;
       } catch (const deltacast::AgreedUserError& e) {

@@ -21,6 +21,10 @@ void Communicator::simulate_compute(double seconds) {
   DELTACAST_CHECK_GE(seconds, 0.0);
 }
 
+void Communicator::set_simulated_receive_overhead(double seconds) {
+  DELTACAST_CHECK_GE(seconds, 0.0);
+}
+
 void Communicator::count(int dest, std::uint64_t bytes) {
   DELTACAST_CHECK(dest >= 0 && dest < size_);
   if (bytes == 0) return;

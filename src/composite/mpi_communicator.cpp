@@ -3,7 +3,9 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <climits>
+#include <numeric>
 #include <string>
 
 #include "deltacast/check.h"
@@ -90,6 +92,10 @@ class MpiCommunicator final : public Communicator {
   bool clock_is_simulated() const override {
     return true;
   }
+  void set_simulated_receive_overhead(double seconds) override {
+    DELTACAST_CHECK_GE(seconds, 0.0);
+    receive_overhead_s_ = seconds;
+  }
 #endif
 
  protected:
@@ -161,6 +167,7 @@ class MpiCommunicator final : public Communicator {
                                                   std::span<const ReceiveSpec> receives) override {
     std::vector<std::vector<std::byte>> received(receives.size());
     std::vector<MPI_Request> requests(receives.size() + sends.size(), MPI_REQUEST_NULL);
+    std::vector<MPI_Status> statuses(requests.size());
     std::byte dummy{};
     for (std::size_t i = 0; i < receives.size(); ++i) {
       received[i].resize(receives[i].bytes);
@@ -168,17 +175,22 @@ class MpiCommunicator final : public Communicator {
                           receives[i].source, kExchangeTag, comm_, &requests[i]),
                 "MPI_Irecv");
     }
+#if defined(DELTACAST_SMPI)
+    simulated_sends(sends);
+    simulated_receives(std::span(requests).first(receives.size()),
+                       std::span(statuses).first(receives.size()));
+#else
     for (std::size_t i = 0; i < sends.size(); ++i) {
       mpi_check(MPI_Isend(data_or_dummy(sends[i].bytes), to_int(sends[i].bytes.size()), MPI_BYTE,
                           sends[i].dest, kExchangeTag, comm_, &requests[receives.size() + i]),
                 "MPI_Isend");
     }
-    std::vector<MPI_Status> statuses(requests.size());
     const int code = MPI_Waitall(to_int(requests.size()), requests.data(), statuses.data());
     if (code == MPI_ERR_IN_STATUS) {
       for (const MPI_Status& status : statuses) mpi_check(status.MPI_ERROR, "MPI_Waitall request");
     }
     mpi_check(code, "MPI_Waitall");
+#endif
     for (std::size_t i = 0; i < receives.size(); ++i) {
       int count = 0;
       mpi_check(MPI_Get_count(&statuses[i], MPI_BYTE, &count), "MPI_Get_count");
@@ -189,6 +201,47 @@ class MpiCommunicator final : public Communicator {
   }
 
  private:
+#if defined(DELTACAST_SMPI)
+  // The simulated node's network interface sends one message at a time, as the Delta's did: each
+  // send is synchronous (never buffered, so it holds this node until its last byte is delivered)
+  // and the next starts after it. Messages go out by destination, starting after this rank and
+  // wrapping round, so the ranks do not all queue at rank 0 first; messages to the same rank keep
+  // their order. This also keeps at most one transfer per node in flight, which is what lets
+  // SimGrid's bandwidth-sharing solver keep up with hundreds of nodes.
+  void simulated_sends(std::span<const SendBuffer> sends) {
+    const int n = size();
+    const auto after_me = [&](int dest) { return (dest - rank() - 1 + n) % n; };
+    std::vector<std::size_t> order(sends.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return after_me(sends[a].dest) < after_me(sends[b].dest);
+    });
+    for (std::size_t i : order) {
+      MPI_Request request = MPI_REQUEST_NULL;
+      mpi_check(MPI_Issend(data_or_dummy(sends[i].bytes), to_int(sends[i].bytes.size()), MPI_BYTE,
+                           sends[i].dest, kExchangeTag, comm_, &request),
+                "MPI_Issend");
+      MPI_Status status;
+      mpi_check(MPI_Wait(&request, &status), "MPI_Wait");
+    }
+  }
+
+  // Each receive costs the node's processor receive_overhead_s_ as it completes (SMPI's own
+  // receive overhead, smpi/or, applies only to buffered messages, which these are not).
+  void simulated_receives(std::span<MPI_Request> requests, std::span<MPI_Status> statuses) {
+    for (std::size_t done = 0; done < requests.size(); ++done) {
+      int index = MPI_UNDEFINED;
+      MPI_Status status;
+      mpi_check(MPI_Waitany(to_int(requests.size()), requests.data(), &index, &status),
+                "MPI_Waitany");
+      DELTACAST_CHECK(index >= 0 && static_cast<std::size_t>(index) < requests.size());
+      statuses[static_cast<std::size_t>(index)] = status;
+      if (receive_overhead_s_ > 0.0) smpi_execute_benched(receive_overhead_s_);
+    }
+  }
+
+  double receive_overhead_s_ = 0.0;
+#endif
   MPI_Comm comm_;
 };
 

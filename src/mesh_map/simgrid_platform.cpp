@@ -134,9 +134,13 @@ std::vector<std::string> simgrid_config(const MachineParams& params) {
   return {
       "network/model:CM02", "network/crosstraffic:0", "smpi/os:" + cost(params.message_overhead_s),
       "smpi/ois:" + cost(params.message_overhead_s), "smpi/or:" + cost(params.receive_overhead_s),
-      // SMPI charges smpi/or only for messages it buffers (sent detached): every message is.
-      "smpi/send-is-detached-thresh:2147483647", "smpi/coll-selector:ompi",
-      "smpi/simulate-computation:no", "smpi/wtime:0"};
+      // SMPI charges smpi/or only for messages it buffers (sent detached): every message but the
+      // exchange's synchronous sends is, and those charge the receive overhead themselves.
+      "smpi/send-is-detached-thresh:2147483647",
+      // Recomputes every flow's share at each event: exact, and faster than the lazy default here,
+      // where one mesh couples every flow to every other.
+      "network/optim:Full", "smpi/coll-selector:ompi", "smpi/simulate-computation:no",
+      "smpi/wtime:0"};
 }
 
 }  // namespace deltacast

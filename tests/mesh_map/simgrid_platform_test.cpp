@@ -70,6 +70,7 @@ TEST(SimgridPlatform, ConfigChargesTheSoftwareCostOfBothSides) {
   };
   EXPECT_TRUE(has("network/model:CM02"));
   EXPECT_TRUE(has("network/crosstraffic:0"));
+  EXPECT_TRUE(has("network/optim:Full"));
   EXPECT_TRUE(has("smpi/os:0:40us:0"));
   EXPECT_TRUE(has("smpi/ois:0:40us:0"));
   EXPECT_TRUE(has("smpi/or:0:12.5us:0"));

@@ -30,6 +30,8 @@ foreach(case IN ITEMS "mesh;3x3;8" "mesh;4x5;20" "mesh;1x7;7" "torus;4x6;24" "to
 endforeach()
 add_test(NAME smpi.run.np8
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/smpi_run_test.py
-                 --delta ${PROJECT_SOURCE_DIR}/scripts/delta.sh -np 8)
+                 --delta ${PROJECT_SOURCE_DIR}/scripts/delta.sh -np 8
+                 --exe $<TARGET_FILE:deltacast> --compare $<TARGET_FILE:exr_compare>
+                 -- ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 8 ${DELTACAST_MPIEXEC_FLAGS})
 set_tests_properties(smpi.run.np8 PROPERTIES FIXTURES_REQUIRED smpi TIMEOUT 300 LABELS smpi
-                     ENVIRONMENT "${smpi_env}")
+                     ENVIRONMENT "${smpi_env};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")

@@ -4,12 +4,15 @@
 - a rendered frame priced by the i860 node model, twice: the report says its network time is
   simulated, every phase has a simulated time, the render phase's is exactly the node model's
   charge, the routed model's prediction is beside it, the frame is written, and the two reports
-  are identical in everything SimGrid decides (simulated times, bytes, predictions);
+  are identical in everything SimGrid decides (simulated times, bytes, predictions), and the
+  frame is bit for bit the one the plain MPI build renders at N ranks (the simulated exchange
+  sends its messages one at a time, the plain one all at once: the same pixels must arrive);
 - the Sec. 5 test program twice, identical again, and slower channels make the simulated
   exchange slower, so the comparisons can fail;
 - --threads 2 is refused in one line, with a non-zero exit.
 
-Usage: smpi_run_test.py --delta scripts/delta.sh -np N
+Usage: smpi_run_test.py --delta scripts/delta.sh -np N --exe DELTACAST --compare EXR_COMPARE
+                         -- MPIEXEC -n N [flags...]
 """
 
 import argparse
@@ -43,7 +46,11 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--delta", required=True)
     parser.add_argument("-np", type=int, required=True)
+    parser.add_argument("--exe", required=True, help="the plain MPI build's deltacast")
+    parser.add_argument("--compare", required=True, help="exr_compare")
+    parser.add_argument("mpiexec", nargs=argparse.REMAINDER)
     a = parser.parse_args()
+    mpiexec = a.mpiexec[1:] if a.mpiexec[:1] == ["--"] else a.mpiexec
     failures = []
     with tempfile.TemporaryDirectory(prefix="deltacast_smpi.") as root:
         rendered = []
@@ -72,6 +79,18 @@ def main():
                 failures.append("render run wrote no frame")
         if len(rendered) == 2 and simulated_part(rendered[0]) != simulated_part(rendered[1]):
             failures.append("two simulations of the same rendered frame gave different reports")
+        plain = os.path.join(root, "frame_mpi.exr")
+        proc = subprocess.run(mpiexec + [a.exe] + BASE + ["--output", plain],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=300)
+        if proc.returncode != 0:
+            failures.append("plain MPI run failed (%d):\n%s" % (proc.returncode,
+                                                              proc.stderr.decode()))
+        elif rendered:
+            cmp = subprocess.run([a.compare, os.path.join(root, "frame_a.exr"), plain],
+                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+            if cmp.returncode != 0:
+                failures.append("simulated and plain MPI frames differ: %s"
+                                % cmp.stdout.decode().strip())
 
         reports = []
         for tag, link, node in (("a", "25", "10"), ("b", "25", "10"), ("slow", "5", "2")):
