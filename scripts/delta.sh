@@ -5,16 +5,18 @@
 #   scripts/delta.sh -np N [--whole-delta] [deltacast options]
 #   scripts/delta.sh --build-only
 #
-# Builds the SMPI variant first when it is missing or stale (in $DELTACAST_SMPI_BUILD, default
-# build-smpi next to the sources), writes the network and hostfile for N ranks from the same
-# options (deltacast-platform: --mesh, --topology, --link-mbps, --node-channel-mbps,
-# --hop-latency-us, --message-overhead-us, --receive-overhead-us) and runs smpirun on the platform
-# plugin that builds that network, with the --cfg options that go with them.
+# Builds the SMPI variant first when it is missing or stale: the targets deltacast_smpi,
+# deltacast-platform and deltacast_simgrid_platform of the build folder $DELTACAST_SMPI_BUILD
+# (default: build next to the sources, which scripts/setup.sh builds whole). Then it writes the
+# network and hostfile for N ranks from the same options (deltacast-platform: --mesh, --topology,
+# --link-mbps, --node-channel-mbps, --hop-latency-us, --message-overhead-us,
+# --receive-overhead-us) and runs smpirun on the platform plugin that builds that network, with
+# the --cfg options that go with them.
 # --whole-delta puts the run's mesh in a corner of the Delta's whole 16 x 32 compute mesh.
 # DELTACAST_SMPI_FLAGS adds smpirun options (for example "--cfg=smpi/display-timing:yes").
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-build=${DELTACAST_SMPI_BUILD:-"$here/build-smpi"}
+build=${DELTACAST_SMPI_BUILD:-"$here/build"}
 
 die() {
   echo "delta.sh: error: $*" >&2
@@ -46,15 +48,17 @@ fi
 command -v smpirun > /dev/null ||
   die "smpirun not found: install SimGrid (apt-get install libsimgrid-dev)"
 
-if [ ! -f "$build/build.ninja" ]; then
-  cmake -S "$here" -B "$build" -G Ninja -DDELTACAST_SMPI=ON > "$build.configure.log" 2>&1 ||
-    { cat "$build.configure.log" >&2; die "configuring the SMPI build in $build failed"; }
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S "$here" -B "$build" -G Ninja > "$build.configure.log" 2>&1 ||
+    { cat "$build.configure.log" >&2; die "configuring the build in $build failed"; }
   rm -f "$build.configure.log"
 fi
-targets=(deltacast deltacast-platform deltacast_simgrid_platform)
-[ $build_only -eq 1 ] && targets+=(smpi_platform_check)
+grep -q '^DELTACAST_HAVE_SMPI:INTERNAL=ON$' "$build/CMakeCache.txt" ||
+  die "the build in $build has no SMPI variant (configured with DELTACAST_WITH_SMPI=OFF or" \
+    "the sanitizers); give another folder in DELTACAST_SMPI_BUILD"
 # A no-op when nothing changed.
-cmake --build "$build" --target "${targets[@]}" > "$build.build.log" 2>&1 ||
+cmake --build "$build" --target deltacast_smpi deltacast-platform deltacast_simgrid_platform \
+  > "$build.build.log" 2>&1 ||
   { tail -n 30 "$build.build.log" >&2; die "building the SMPI variant in $build failed"; }
 rm -f "$build.build.log"
 [ $build_only -eq 1 ] && exit 0
@@ -71,4 +75,4 @@ DELTACAST_SIMGRID_NETWORK="$work/network" smpirun -quiet -np "$ranks" \
   -platform "$build/src/mesh_map/libdeltacast_simgrid_platform.so" -hostfile "$work/hostfile" \
   "${cfg_flags[@]}" --log=root.thres:warning --log=smpi_kernel.thres:error \
   ${DELTACAST_SMPI_FLAGS:-} \
-  "$build/src/app/deltacast" "$@"
+  "$build/src/app/smpi/deltacast" "$@"

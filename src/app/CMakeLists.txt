@@ -33,15 +33,20 @@ target_link_libraries(deltacast_app
   PRIVATE OpenEXR::OpenEXR PNG::PNG CLI11::CLI11 nlohmann_json::nlohmann_json)
 deltacast_target_defaults(deltacast_app)
 
-if(DELTACAST_SMPI)
-  # smpirun dlopens the program (one copy per simulated rank) and calls its main.
-  add_library(deltacast MODULE main.cpp)
-  set_target_properties(deltacast PROPERTIES PREFIX "" SUFFIX "")
-else()
-  add_executable(deltacast main.cpp)
-endif()
-target_link_libraries(deltacast PRIVATE deltacast::app MPI::MPI_CXX)
+add_executable(deltacast main.cpp)
+target_link_libraries(deltacast PRIVATE deltacast::app deltacast::mpi_communicator MPI::MPI_CXX)
 deltacast_target_defaults(deltacast)
+
+if(DELTACAST_HAVE_SMPI)
+  # The SMPI variant (cmake/DeltacastSmpi.cmake): smpirun dlopens the program (one copy per
+  # simulated rank) and calls its main, so it is a module, named like the executable, in smpi/.
+  add_library(deltacast_smpi MODULE main.cpp)
+  set_target_properties(deltacast_smpi PROPERTIES PREFIX "" SUFFIX "" OUTPUT_NAME deltacast
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/smpi)
+  target_link_libraries(deltacast_smpi
+    PRIVATE deltacast::app deltacast_smpi_communicator deltacast::smpi_mpi)
+  deltacast_target_defaults(deltacast_smpi)
+endif()
 
 # The SimGrid platform and hostfile for a simulated run (scripts/delta.sh); plain C++, no MPI.
 add_executable(deltacast-platform platform_main.cpp)

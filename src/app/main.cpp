@@ -1,6 +1,12 @@
 // deltacast: every MPI rank is one node of a virtual Touchstone-Delta-style multicomputer.
 #include <mpi.h>
 
+// The program is built against the host's mpi.h, its SMPI variant against SimGrid's
+// (cmake/DeltacastSmpi.cmake); a target that mixed them up would fail here.
+#if defined(DELTACAST_SMPI) != defined(SMPI_H)
+#error "DELTACAST_SMPI goes with SimGrid's mpi.h, and only with it"
+#endif
+
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>

@@ -5,7 +5,6 @@ add_library(deltacast_composite
   visibility.cpp
   communicator.cpp
   serial_communicator.cpp
-  mpi_communicator.cpp
   wire_format.cpp
   exchange.cpp
   compositing.cpp
@@ -13,10 +12,20 @@ add_library(deltacast_composite
   fault_communicator.cpp)
 add_library(deltacast::composite ALIAS deltacast_composite)
 target_include_directories(deltacast_composite PUBLIC ${PROJECT_SOURCE_DIR}/include)
-# MPI is an implementation detail: only mpi_communicator.cpp includes mpi.h.
-target_link_libraries(deltacast_composite PUBLIC glm::glm PRIVATE MPI::MPI_CXX)
-if(DELTACAST_SMPI)
-  # Its clock is SimGrid's simulated one, and compute is injected into the simulation.
-  set_source_files_properties(mpi_communicator.cpp PROPERTIES COMPILE_DEFINITIONS DELTACAST_SMPI)
-endif()
+target_link_libraries(deltacast_composite PUBLIC glm::glm)
 deltacast_target_defaults(deltacast_composite)
+
+# The communicator over MPI, the one source of the folder that includes mpi.h, is a target of its
+# own so that it is built once per mpi.h: Open MPI's for the program and the MPI tests, SMPI's for
+# the SimGrid variant (cmake/DeltacastSmpi.cmake), whose clock is the simulated one and whose
+# compute is injected into the simulation (DELTACAST_SMPI).
+add_library(deltacast_mpi_communicator mpi_communicator.cpp)
+add_library(deltacast::mpi_communicator ALIAS deltacast_mpi_communicator)
+target_link_libraries(deltacast_mpi_communicator PUBLIC deltacast::composite PRIVATE MPI::MPI_CXX)
+deltacast_target_defaults(deltacast_mpi_communicator)
+if(DELTACAST_HAVE_SMPI)
+  add_library(deltacast_smpi_communicator mpi_communicator.cpp)
+  target_link_libraries(deltacast_smpi_communicator
+    PUBLIC deltacast::composite PRIVATE deltacast::smpi_mpi)
+  deltacast_target_defaults(deltacast_smpi_communicator)
+endif()

@@ -11,10 +11,9 @@ target_include_directories(deltacast_mesh_map PUBLIC ${PROJECT_SOURCE_DIR}/inclu
 target_link_libraries(deltacast_mesh_map PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json)
 deltacast_target_defaults(deltacast_mesh_map)
 
-if(DELTACAST_SMPI)
-  # The simulated Delta's network in SimGrid (SMPI build only): the builder, and the platform
-  # plugin that smpirun loads (scripts/delta.sh).
-  find_library(DELTACAST_SIMGRID_LIBRARY simgrid REQUIRED)
+if(DELTACAST_HAVE_SMPI)
+  # The simulated Delta's network in SimGrid (with the SMPI variant only): the builder, and the
+  # platform plugin that smpirun loads (scripts/delta.sh).
   add_library(deltacast_simgrid_network simgrid_network.cpp)
   target_link_libraries(deltacast_simgrid_network
     PUBLIC deltacast::mesh_map PRIVATE ${DELTACAST_SIMGRID_LIBRARY})

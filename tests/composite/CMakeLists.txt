@@ -11,7 +11,7 @@ deltacast_add_unit_test(NAME composite_test
   LIBS deltacast::composite)
 
 add_executable(exchange_mpi_test exchange_mpi_test.cpp)
-target_link_libraries(exchange_mpi_test PRIVATE deltacast::composite MPI::MPI_CXX)
+target_link_libraries(exchange_mpi_test PRIVATE deltacast::mpi_communicator MPI::MPI_CXX)
 deltacast_target_defaults(exchange_mpi_test)
 deltacast_add_mpi_test(NAME exchange_mpi_test COMMAND $<TARGET_FILE:exchange_mpi_test>
                        TIMEOUT 300)

@@ -1,19 +1,22 @@
 # Whole-pipeline tests under mpirun; each reduces every rank's verdict.
 add_executable(partition_mpi_test partition_mpi_test.cpp)
-target_link_libraries(partition_mpi_test PRIVATE deltacast::app MPI::MPI_CXX)
+target_link_libraries(partition_mpi_test
+  PRIVATE deltacast::app deltacast::mpi_communicator MPI::MPI_CXX)
 deltacast_target_defaults(partition_mpi_test)
 deltacast_add_mpi_test(NAME partition_invariance COMMAND $<TARGET_FILE:partition_mpi_test>
                        TIMEOUT 300)
 
 add_executable(network_mpi_test network_mpi_test.cpp)
-target_link_libraries(network_mpi_test PRIVATE deltacast::app MPI::MPI_CXX)
+target_link_libraries(network_mpi_test
+  PRIVATE deltacast::app deltacast::mpi_communicator MPI::MPI_CXX)
 deltacast_target_defaults(network_mpi_test)
 deltacast_add_mpi_test(NAME virtual_network COMMAND $<TARGET_FILE:network_mpi_test> RANKS 2 4 7)
 
 # --dump-local: data windows are the ranks' rectangles; the local images composited in visibility
 # order give the frame.
 add_executable(dump_local_mpi_test dump_local_mpi_test.cpp)
-target_link_libraries(dump_local_mpi_test PRIVATE deltacast::app MPI::MPI_CXX)
+target_link_libraries(dump_local_mpi_test
+  PRIVATE deltacast::app deltacast::mpi_communicator MPI::MPI_CXX)
 target_compile_definitions(dump_local_mpi_test PRIVATE DELTACAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 deltacast_target_defaults(dump_local_mpi_test)
 deltacast_add_mpi_test(NAME dump_local COMMAND $<TARGET_FILE:dump_local_mpi_test> TIMEOUT 300)
