@@ -33,9 +33,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import deltacast_runs as dr  # noqa: E402
-from fig16_fps import PAPER_FPS  # noqa: E402
+from fig16_fps import FITTED, PAPER_FPS  # noqa: E402
 
-FITTED = [(64, 2), (128, 4), (192, 6)]
+
 # The counts and the i860 costs that price them; cycles per operation are read back from the
 # report's costs (cycles = seconds * 40e6 / the preset's scale), so they cannot drift apart.
 RENDER_KEYS = {"rays_cast": "ray_s", "samples": "sample_s", "shadings": "shading_s",

@@ -6,6 +6,7 @@ import platform
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -37,6 +38,25 @@ def run_deltacast(binary: Path, ranks: int, args: list, timeout_s: float = 1800.
         if done.returncode != 0:
             raise RuntimeError(f"deltacast failed ({done.returncode}): {done.stderr.strip()}")
         return json.loads(report.read_text())
+
+
+def default_delta() -> Path:
+    return ROOT / "scripts" / "delta.sh"
+
+
+def run_simulated(delta: Path, ranks: int, args: list, timeout_s: float = 3600.0):
+    """Runs one deltacast job on the simulated Delta (scripts/delta.sh, SimGrid SMPI): returns its
+    JSON report and the real seconds the simulation took on this machine."""
+    with tempfile.TemporaryDirectory() as tmp:
+        report = Path(tmp) / "report.json"
+        cmd = [str(delta), "-np", str(ranks)] + args + ["--quiet", "--report", str(report)]
+        print("  $ " + " ".join(cmd), file=sys.stderr, flush=True)
+        start = time.monotonic()
+        done = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
+        real_s = time.monotonic() - start
+        if done.returncode != 0:
+            raise RuntimeError(f"delta.sh failed ({done.returncode}): {done.stderr.strip()}")
+        return json.loads(report.read_text()), real_s
 
 
 def mean(values):
