@@ -10,12 +10,9 @@ if(DELTACAST_SANITIZE)
   return()  # the same blocks as the normal build, only slower
 endif()
 set(readme_args --source ${PROJECT_SOURCE_DIR} --build ${CMAKE_BINARY_DIR})
-set(readme_fixtures)
-if(TEST smpi.build)
-  list(APPEND readme_args --smpi-build ${CMAKE_BINARY_DIR}/smpi)
-  set(readme_fixtures smpi)
+if(DELTACAST_HAVE_SMPI)
+  list(APPEND readme_args --smpi-build ${CMAKE_BINARY_DIR})
 endif()
 add_test(NAME readme.blocks
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_blocks_test.py ${readme_args})
-set_tests_properties(readme.blocks PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS "readme;mpi"
-                     FIXTURES_REQUIRED "${readme_fixtures}")
+set_tests_properties(readme.blocks PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS "readme;mpi")

@@ -10,8 +10,8 @@ What is changed, and why:
 - `--frames N` becomes `--frames 2` (at most), to keep the test short; everything else of each
   command line is run as written.
 - DELTACAST_BUILD points the launcher (scripts/run.sh) and the demo at the build under test, and
-  DELTACAST_SMPI_BUILD points scripts/delta.sh at the test tree's SMPI build (the smpi fixture),
-  so that nothing is compiled again in the copy.
+  DELTACAST_SMPI_BUILD points scripts/delta.sh at it too (its SMPI variant), so that nothing is
+  compiled again in the copy.
 - Top-level set-up and test commands are not run: scripts/setup.sh (CI runs it through
   scripts/test.sh, and it installs packages) is replaced in the copy by a script that does
   nothing, and lines that call scripts/test.sh or scripts/fuzz.sh (the test command itself, which
