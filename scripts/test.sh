@@ -5,9 +5,15 @@
 #               test (unit, MPI, the fuzz corpora replayed), then --sanitize, then --fuzz;
 #               measured from a fresh clone on this 2-core machine: 3m14s (normal + fuzz) plus
 #               5m53s (sanitizer build and suite)
-#   --normal    the build-test suite only
-#   --sanitize  build-asan: address + undefined-behaviour sanitizers (RelWithDebInfo); every test,
-#               MPI tests included; LeakSanitizer on for every test but those labelled mpi
+#   --normal    the build-test suite only: every unit test, the MPI tests at their rank counts
+#               (1 to 8), the bad-input matrix, determinism and signal tests at 1 and 4 ranks, the
+#               fault test, the fuzz corpora replayed, and, with SimGrid installed, the SMPI
+#               variant built in the same folder (its platform checks and an 8-rank run)
+#   --sanitize  build-asan: address + undefined-behaviour sanitizers (RelWithDebInfo); every unit
+#               test and MPI test, the bad-input matrix, determinism and signal tests at 4 ranks
+#               only (every case runs there; the 1-rank copies re-test the same code and mpiexec's
+#               process handling, which the normal suite covers), no SMPI variant; LeakSanitizer
+#               on for every test but those labelled mpi
 #   --fuzz      build-fuzz: clang + libFuzzer + sanitizers; each fuzz target for
 #               DELTACAST_FUZZ_SECONDS (default 5) from its corpus (scripts/fuzz.sh runs longer)
 #   --all       the normal suite, then --sanitize, then --fuzz

@@ -10,11 +10,15 @@ deltacast_add_unit_test(NAME frame_stats_test SOURCES frame_stats_test.cpp
 # Bad-input matrix: the executable under mpiexec with inputs a user can get wrong. Each run must
 # end, exit non-zero, print one error line from rank 0 and leave no file behind.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# Under the sanitizers at 4 ranks only, which run every case (a few need more than one rank): the
+# parsing and checking code is the same at 1 rank, whose copy the plain build runs.
 set(bad_input_flags)
+set(bad_input_ranks 1 4)
 if(DELTACAST_SANITIZE)
     list(APPEND bad_input_flags --sanitized)
+    set(bad_input_ranks 4)
 endif()
-foreach(np IN ITEMS 1 4)
+foreach(np IN LISTS bad_input_ranks)
     add_test(NAME app_bad_input.np${np}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_matrix.py
                      --exe $<TARGET_FILE:deltacast> --ranks ${np} ${bad_input_flags}

@@ -583,6 +583,12 @@ def main():
         parser.error("give the mpiexec command after --")
     os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
     os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    # A rank that exits non-zero makes Open MPI end the job: it sends the ranks SIGTERM and,
+    # odls_base_sigkill_timeout seconds later (default 1), SIGKILL, and that wait is taken even
+    # when every rank has already exited (a 1-rank run that exits 2 took 2.5 s here, 0.7 s without
+    # it). Every bad case ends that way. Without the wait a rank that had not ended on its own is
+    # killed at once, so a file it would have left behind stays there and fails the case.
+    os.environ.setdefault("OMPI_MCA_odls_base_sigkill_timeout", "0")
 
     root = tempfile.mkdtemp(prefix="deltacast_bad_input.np%d." % a.ranks)
     failures = 0
