@@ -4,6 +4,7 @@
 // frame, writes the images and the report and prints the per-frame table to `out`.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <vector>
@@ -64,7 +65,10 @@ struct FrameResult {
   Image frame;  // the whole screen at the root, empty elsewhere (and in redistribution-only runs)
   RankFrameRecord record;
   std::vector<std::uint64_t> bytes_to;  // redistribution bytes to each rank
-  Image local;                          // this rank's local image, kept only with --dump-local
+  // --composite binary-swap: each round's bytes to each rank (bytes_to is their sum); empty for
+  // direct, whose redistribution is one round.
+  std::vector<std::vector<std::uint64_t>> round_bytes_to;
+  Image local;  // this rank's local image, kept only with --dump-local
 };
 
 // The camera of frame `frame`: from the --camera-path keys, else `start` orbited by --orbit.
@@ -99,8 +103,16 @@ class FramePipeline {
   MeshShape mesh_;
 
   // With --emulate-network: waits until `seconds` after `start_wall_s` (wall clock), where
-  // `seconds` is the routed prediction for `bytes_to` of every rank (collective).
-  void hold_for_network(const std::vector<std::uint64_t>& bytes_to, double start_wall_s);
+  // `seconds` is the sum over `rounds` of the routed prediction for each round's bytes_to of every
+  // rank (collective; every rank passes the same number of rounds).
+  void hold_for_network(const std::vector<std::vector<std::uint64_t>>& rounds, double start_wall_s);
+  // --composite binary-swap: the swap rounds (timed as the redistribution), the composite phase's
+  // counts and the gather of the parts.
+  void swap_and_gather(const Camera& camera, const LocalImage& local, FrameResult& result);
+  std::vector<int> visibility_ranks(const Camera& camera) const;
+  // The gather phase around `gather_frame` (collective): its bytes, time and, with
+  // --emulate-network, the hold for the routed time of its bytes to the root.
+  Image timed_gather(RankFrameRecord& rec, const std::function<Image()>& gather_frame);
 };
 
 // Renders every frame; returns the reports at the root (empty elsewhere). With --dump-local every

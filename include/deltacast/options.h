@@ -12,6 +12,7 @@
 
 #include <glm/glm.hpp>
 
+#include "deltacast/binary_swap.h"
 #include "deltacast/camera.h"
 #include "deltacast/camera_path.h"
 #include "deltacast/exchange.h"
@@ -64,6 +65,7 @@ struct Options {
   std::uint64_t seed = 1;
   ExchangeMethod exchange = ExchangeMethod::PointToPoint;  // measured faster, docs/ARCHITECTURE.md
   WirePixelFormat wire_format = WirePixelFormat::Float32;
+  CompositeScheme composite = CompositeScheme::Direct;
   bool redistribution_only = false;
   // Virtual Delta
   std::string mesh_text = "auto";

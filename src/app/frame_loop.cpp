@@ -5,11 +5,13 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <new>
 #include <sstream>
 #include <thread>
 
+#include "deltacast/binary_swap.h"
 #include "deltacast/compositing.h"
 #include "deltacast/exchange.h"
 #include "deltacast/gather.h"
@@ -236,22 +238,88 @@ FramePipeline::FramePipeline(Communicator& comm, const Options& options)
   }
 }
 
-void FramePipeline::hold_for_network(const std::vector<std::uint64_t>& bytes_to,
+void FramePipeline::hold_for_network(const std::vector<std::vector<std::uint64_t>>& rounds,
                                      double start_wall_s) {
   const auto n = static_cast<std::size_t>(comm_.size());
   std::vector<std::size_t> sizes(n, n * sizeof(std::uint64_t));
-  const std::vector<std::byte> rows = comm_.gatherv(bytes_of(bytes_to), sizes, kRoot);
   double seconds = 0.0;
-  if (comm_.rank() == kRoot) {
-    std::vector<std::uint64_t> traffic(n * n);
-    std::memcpy(traffic.data(), rows.data(), rows.size());
-    seconds = predict_redistribution(mesh_, traffic, comm_.size(), options_.machine).routed_s;
+  for (const std::vector<std::uint64_t>& bytes_to : rounds) {
+    const std::vector<std::byte> rows = comm_.gatherv(bytes_of(bytes_to), sizes, kRoot);
+    if (comm_.rank() == kRoot) {
+      std::vector<std::uint64_t> traffic(n * n);
+      std::memcpy(traffic.data(), rows.data(), rows.size());
+      seconds += predict_redistribution(mesh_, traffic, comm_.size(), options_.machine).routed_s;
+    }
   }
   std::span<std::byte> wire(reinterpret_cast<std::byte*>(&seconds), sizeof seconds);
   comm_.broadcast(wire, kRoot);
   const double until = start_wall_s + seconds;
   const double now = comm_.now();
   if (until > now) std::this_thread::sleep_for(std::chrono::duration<double>(until - now));
+}
+
+std::vector<int> FramePipeline::visibility_ranks(const Camera& camera) const {
+  const glm::ivec3 eye_block = clamp_eye_block(
+      eye_slab(scene_.blocks, scene_.grid, camera.ordering_eye(scene_.grid.world_box())),
+      scene_.blocks.counts);
+  return visibility_rank(visibility_order(scene_.blocks.counts, eye_block));
+}
+
+void FramePipeline::swap_and_gather(const Camera& camera, const LocalImage& local,
+                                    FrameResult& result) {
+  RankFrameRecord& rec = result.record;
+  const std::vector<int> ranks = visibility_ranks(camera);
+  comm_.barrier();
+  SwapStats ss;
+  SwapResult swapped;
+  {
+    const PhaseClock clock(comm_);
+    const double start = comm_.now();
+    swapped = binary_swap(comm_, local, regions_.screen(), ranks, options_.wire_format, &ss);
+    for (const SwapRound& round : ss.rounds) result.round_bytes_to.push_back(round.bytes_to);
+    if (options_.emulate_network) hold_for_network(result.round_bytes_to, start);
+    rec.phase[static_cast<int>(Phase::Redistribute)] = clock.elapsed();
+  }
+  rec.bytes_sent = ss.bytes_sent;
+  rec.messages_sent = ss.messages_sent;
+  rec.pixels_sent = ss.pixels_sent;
+  rec.fragments_sent = ss.messages_sent;
+  rec.packed_px = ss.pixels_sent;
+  rec.unpacked_px = ss.pixels_received;
+  rec.charged_s[static_cast<int>(Phase::Redistribute)] =
+      charged_compute_s(options_.node, Phase::Redistribute, rec);
+  result.bytes_to = ss.bytes_to;
+  if (options_.redistribution_only) return;
+  {
+    // The merges ran inside the rounds (their wall time is the redistribution's); the composite
+    // phase carries their count, which a node cost model prices.
+    const PhaseClock clock(comm_);
+    rec.over_px = ss.over_px;
+    rec.gather_packed_px = static_cast<std::uint64_t>(swapped.part.rect().area());
+    end_compute_phase(comm_, clock, 0.0, true, options_.node, Phase::Composite, rec);
+  }
+  result.frame = timed_gather(rec, [&] {
+    return gather_swap_parts(comm_, regions_.screen(), swapped, kRoot, options_.wire_format);
+  });
+}
+
+Image FramePipeline::timed_gather(RankFrameRecord& rec,
+                                  const std::function<Image()>& gather_frame) {
+  comm_.barrier();
+  const std::uint64_t before = comm_.counters().bytes_sent;
+  const PhaseClock clock(comm_);
+  const double start = comm_.now();
+  Image frame = gather_frame();
+  rec.gather_bytes = comm_.counters().bytes_sent - before;
+  if (options_.emulate_network) {
+    std::vector<std::uint64_t> row(static_cast<std::size_t>(comm_.size()), 0);
+    if (comm_.rank() != kRoot) row[kRoot] = rec.gather_bytes;
+    hold_for_network({row}, start);
+  }
+  rec.phase[static_cast<int>(Phase::Gather)] = clock.elapsed();
+  rec.charged_s[static_cast<int>(Phase::Gather)] =
+      charged_compute_s(options_.node, Phase::Gather, rec);
+  return frame;
 }
 
 FrameResult FramePipeline::render(const Camera& camera) {
@@ -284,6 +352,14 @@ FrameResult FramePipeline::render(const Camera& camera) {
                       options_.node, Phase::Render, rec);
   }
 
+  if (options_.composite == CompositeScheme::BinarySwap) {
+    swap_and_gather(camera, local, result);
+    rec.frame_wall_s = frame_clock.elapsed().wall_s;
+    rec.peak_rss_bytes = peak_rss_bytes();
+    if (!options_.dump_local_dir.empty()) result.local = std::move(local.image);
+    return result;
+  }
+
   // Redistribute. The barrier keeps the slowest renderer out of the exchange's time.
   comm_.barrier();
   ExchangeStats xs;
@@ -296,7 +372,7 @@ FrameResult FramePipeline::render(const Camera& camera) {
     if (options_.emulate_network) {
       std::vector<std::uint64_t> row = xs.bytes_to;
       row.resize(static_cast<std::size_t>(comm_.size()), 0);
-      hold_for_network(row, start);
+      hold_for_network({row}, start);
     }
     rec.phase[static_cast<int>(Phase::Redistribute)] = clock.elapsed();
   }
@@ -316,32 +392,17 @@ FrameResult FramePipeline::render(const Camera& camera) {
     std::vector<Image> composited;
     {
       const PhaseClock clock(comm_);
-      const glm::ivec3 eye_block = clamp_eye_block(
-          eye_slab(scene_.blocks, scene_.grid, camera.ordering_eye(scene_.grid.world_box())),
-          scene_.blocks.counts);
-      const std::vector<int> order = visibility_order(scene_.blocks.counts, eye_block);
       CompositeStats cs;
-      composited = composite(fragments, mine_, regions_, visibility_rank(order), &cs);
+      composited = composite(fragments, mine_, regions_, visibility_ranks(camera), &cs);
       rec.over_px = cs.over_px;
       for (const Image& region : composited) {
         rec.gather_packed_px += static_cast<std::uint64_t>(region.rect().area());
       }
       end_compute_phase(comm_, clock, 0.0, true, options_.node, Phase::Composite, rec);
     }
-    comm_.barrier();
-    const std::uint64_t before = comm_.counters().bytes_sent;
-    const PhaseClock clock(comm_);
-    const double start = comm_.now();
-    result.frame = gather(comm_, regions_, owner_, composited, kRoot, options_.wire_format);
-    rec.gather_bytes = comm_.counters().bytes_sent - before;
-    if (options_.emulate_network) {
-      std::vector<std::uint64_t> row(static_cast<std::size_t>(comm_.size()), 0);
-      if (comm_.rank() != kRoot) row[kRoot] = rec.gather_bytes;
-      hold_for_network(row, start);
-    }
-    rec.phase[static_cast<int>(Phase::Gather)] = clock.elapsed();
-    rec.charged_s[static_cast<int>(Phase::Gather)] =
-        charged_compute_s(options_.node, Phase::Gather, rec);
+    result.frame = timed_gather(rec, [&] {
+      return gather(comm_, regions_, owner_, composited, kRoot, options_.wire_format);
+    });
   }
   rec.frame_wall_s = frame_clock.elapsed().wall_s;
   rec.peak_rss_bytes = peak_rss_bytes();

@@ -257,6 +257,13 @@ ParseResult parse_options(int argc, const char* const* argv) {
   app.add_option("--exchange", exchange,
                  "redistribution transport: alltoallv | p2p (non-blocking point-to-point)")
       ->capture_default_str();
+  std::string composite = "direct";
+  app.add_option("--composite", composite,
+                 "compositing scheme: direct (send each region's fragments to its owner, the "
+                 "paper's) | binary-swap (log2 rounds in visibility order; with a rank count that "
+                 "is not a power of two the extra ranks first fold their image into the rank just "
+                 "in front of them)")
+      ->capture_default_str();
   std::string wire = "float32";
   app.add_option("--wire", wire,
                  "pixel format of the redistribution and the gather: float32 (16 B/px, lossless) | "
@@ -476,6 +483,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
   }
   o.assignment = naming_option("--assign", [&] { return parse_assignment(assign); });
   o.exchange = naming_option("--exchange", [&] { return parse_exchange_method(exchange); });
+  o.composite = naming_option("--composite", [&] { return parse_composite_scheme(composite); });
   o.topology = parse_topology(topology);
   // Bounded so that the modelled times stay finite and --emulate-network's hold is a real wait
   // (a latency of 1e300 us would overflow the sleep and skip it): 1 kB/s to 1 PB/s, up to 1 s.

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -23,6 +24,7 @@
 #include "deltacast/ray_caster.h"
 #include "deltacast/regions.h"
 #include "deltacast/serial_communicator.h"
+#include "deltacast/visibility.h"
 #include "deltacast/wire_format.h"
 
 namespace {
@@ -86,6 +88,63 @@ std::uint64_t expected_bytes(const Rect& mine, const RegionGrid& grid,
   return bytes;
 }
 
+Rect hull(const Rect& a, const Rect& b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  return Rect{std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1),
+              std::max(a.y1, b.y1)};
+}
+
+// Binary-swap bytes sent by each visibility position, counted from every position's rectangle as
+// binary_swap.h describes the scheme: the extra ranks' whole images to the rank in front, then
+// rounds in which neighbours 1, 2, 4, ... apart (among the remaining ranks) split their common
+// part across its longer side, the front one keeping the first half, and each sends its bounding
+// rectangle's pixels inside the half it leaves.
+std::vector<std::uint64_t> swap_bytes(std::vector<Rect> content, const Rect& screen,
+                                      std::uint64_t pixel_bytes) {
+  const std::size_t n = content.size();
+  std::vector<std::uint64_t> bytes(n, 0);
+  const auto message = [&](const Rect& r) {
+    return r.empty() ? 0 : 32 + pixel_bytes * static_cast<std::uint64_t>(r.area());
+  };
+  std::size_t m = 1;
+  while (2 * m <= n) m *= 2;
+  struct Holder {
+    std::size_t position;
+    Rect content, part;
+  };
+  std::vector<Holder> holders;
+  for (std::size_t p = 0; p < n; ++p) {
+    if (p < 2 * (n - m) && p % 2 == 1) {
+      bytes[p] += message(content[p]);
+      holders.back().content = hull(holders.back().content, content[p]);
+    } else {
+      holders.push_back({p, content[p], screen});
+    }
+  }
+  for (std::size_t stride = 1; stride < m; stride *= 2) {
+    std::vector<Holder> next = holders;
+    for (std::size_t q = 0; q < m; ++q) {
+      const bool front = (q / stride) % 2 == 0;
+      const Holder& me = holders[q];
+      const Holder& mate = holders[front ? q + stride : q - stride];
+      const Rect& d = me.part;
+      Rect first = d, second = d;
+      if (d.width() >= d.height()) {
+        first.x1 = second.x0 = d.x0 + d.width() / 2;
+      } else {
+        first.y1 = second.y0 = d.y0 + d.height() / 2;
+      }
+      const Rect keep = front ? first : second, leave = front ? second : first;
+      bytes[me.position] += message(intersect(me.content, leave));
+      next[q].part = keep;
+      next[q].content = hull(intersect(me.content, keep), intersect(mate.content, keep));
+    }
+    holders = next;
+  }
+  return bytes;
+}
+
 int run_scene(Communicator& comm, const Scene& scene) {
   int failures = 0;
   const bool root = comm.rank() == kRoot;
@@ -102,11 +161,34 @@ int run_scene(Communicator& comm, const Scene& scene) {
       assign_regions(pipeline.regions(), comm.size(), options.assignment, options.seed);
   const std::uint64_t expected =
       expected_bytes(rect, pipeline.regions(), owner, comm.rank(), options.wire_format);
-  if (result.record.bytes_sent != expected) {
+  std::uint64_t counted = expected;
+  if (options.composite == CompositeScheme::BinarySwap) {
+    // Every rank's rect and visibility position, then the count above for this rank's position.
+    const Rect on_screen = intersect(rect, pipeline.regions().screen());
+    const std::int32_t mine[4] = {on_screen.x0, on_screen.y0, on_screen.x1, on_screen.y1};
+    const std::vector<std::byte> all = comm.allgather(std::as_bytes(std::span(mine)));
+    const BlockGrid& blocks = pipeline.scene().blocks;
+    const GridInfo& grid = pipeline.scene().grid;
+    const std::vector<int> position = visibility_rank(visibility_order(
+        blocks.counts,
+        clamp_eye_block(eye_slab(blocks, grid, camera.ordering_eye(grid.world_box())),
+                        blocks.counts)));
+    std::vector<Rect> by_position(static_cast<std::size_t>(comm.size()));
+    for (std::size_t r = 0; r < by_position.size(); ++r) {
+      std::int32_t v[4];
+      std::memcpy(v, all.data() + r * sizeof v, sizeof v);
+      by_position[static_cast<std::size_t>(position[r])] = Rect{v[0], v[1], v[2], v[3]};
+    }
+    const std::uint64_t pixel_bytes = wire_pixel_bytes(options.wire_format);
+    counted = swap_bytes(
+        by_position, pipeline.regions().screen(),
+        pixel_bytes)[static_cast<std::size_t>(position[static_cast<std::size_t>(comm.rank())])];
+  }
+  if (result.record.bytes_sent != counted) {
     std::fprintf(stderr, "[%s] rank %d reported %llu bytes sent, counted %llu\n",
                  scene.name.c_str(), comm.rank(),
                  static_cast<unsigned long long>(result.record.bytes_sent),
-                 static_cast<unsigned long long>(expected));
+                 static_cast<unsigned long long>(counted));
     ++failures;
   }
 
@@ -203,6 +285,25 @@ int main(int argc, char** argv) {
       scenes.push_back({m + " p2p exchange, contiguous regions",
                         with({"--mode", m, "--exchange", "p2p", "--assign", "contiguous"}), 1e-5f});
     }
+    // Binary swap composites the same blocks in the same visibility order, in another grouping:
+    // over() is associative, so only float rounding (and the wire format's, once per round)
+    // separates its frame from the one-rank one.
+    for (const char* mode : {"iso", "dvr"}) {
+      const std::string m = mode;
+      scenes.push_back({m + " binary swap, oblique perspective",
+                        with({"--mode", m, "--composite", "binary-swap"}), 1e-5f});
+      scenes.push_back({m + " binary swap, eye inside the volume",
+                        with({"--mode", m, "--composite", "binary-swap", "--eye", "0.45,0.52,0.57",
+                              "--look-at", "0.7,0.3,0.2", "--fovy", "80"}),
+                        1e-5f});
+      scenes.push_back({m + " binary swap, non-cubic volume, orthographic",
+                        with({"--mode", m, "--composite", "binary-swap", "--volume",
+                              "gaussian:37x29x23", "--ortho", "1.3", "--eye", "-1.2,1.6,2.2"}),
+                        1e-5f});
+    }
+    scenes.push_back({"dvr binary swap, half-float wire",
+                      with({"--mode", "dvr", "--composite", "binary-swap", "--wire", "half"}),
+                      1e-5f + 3.0f / 2048.0f});
     scenes.push_back({"iso octree off, 2 threads, half-float wire",
                       with({"--octree", "off", "--threads", "2", "--wire", "half"}),
                       1e-5f + 3.0f / 2048.0f});
