@@ -90,6 +90,11 @@ struct FrameReport {
   // The virtual Delta.
   RedistributionPrediction redistribution;
   RedistributionPrediction gather;
+  // The composite's rounds, each routed on its own (--composite binary-swap; empty for direct,
+  // whose redistribution is one exchange). With rounds, `redistribution` routes the frame's total
+  // (its traffic and busiest link are the frame's) but its times are the sums over the rounds,
+  // which run one after another.
+  std::vector<RedistributionPrediction> rounds;
   RedistributionSource source = RedistributionSource::Routed;
   double emulated_s = 0.0;
   double emulated_fps() const { return emulated_s > 0.0 ? 1.0 / emulated_s : 0.0; }
@@ -109,8 +114,11 @@ struct FrameReport {
 // (RankFrameRecord::charged_s). Simulated takes every phase's wall time, all simulated (the
 // charges were injected as computation): the emulated frame is the sum over phases of the
 // slowest rank's simulated time.
+// round_traffic: one ranks*ranks matrix per round of a multi-round composite (traffic is their
+// sum), or none.
 FrameReport reduce_frame(int frame, const std::vector<RankFrameRecord>& records,
                          const std::vector<std::uint64_t>& traffic, const MeshShape& mesh,
-                         const MachineParams& machine, RedistributionSource source);
+                         const MachineParams& machine, RedistributionSource source,
+                         const std::vector<std::vector<std::uint64_t>>& round_traffic = {});
 
 }  // namespace deltacast

@@ -472,6 +472,12 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
     std::vector<std::size_t> row_sizes(static_cast<std::size_t>(ranks),
                                        row.size() * sizeof(std::uint64_t));
     const std::vector<std::byte> all_rows = comm.gatherv(bytes_of(row), row_sizes, kRoot);
+    std::vector<std::vector<std::uint64_t>> rounds;
+    for (const std::vector<std::uint64_t>& round_row : result.round_bytes_to) {
+      const std::vector<std::byte> matrix = comm.gatherv(bytes_of(round_row), row_sizes, kRoot);
+      rounds.emplace_back(matrix.size() / sizeof(std::uint64_t));
+      std::memcpy(rounds.back().data(), matrix.data(), matrix.size());
+    }
 
     if (root) {
       std::vector<RankFrameRecord> records(static_cast<std::size_t>(ranks));
@@ -479,7 +485,8 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
       std::vector<std::uint64_t> traffic(static_cast<std::size_t>(ranks) *
                                          static_cast<std::size_t>(ranks));
       std::memcpy(traffic.data(), all_rows.data(), all_rows.size());
-      reports.push_back(reduce_frame(frame, records, traffic, mesh, options.machine, source));
+      reports.push_back(
+          reduce_frame(frame, records, traffic, mesh, options.machine, source, rounds));
       reports.back().node_model = options.node.name;
       clear_progress();
       if (!options.quiet) print_frame_row(out, reports.back(), frame == 0);

@@ -83,7 +83,8 @@ Spread spread(const std::vector<RankFrameRecord>& records, F value) {
 
 FrameReport reduce_frame(int frame, const std::vector<RankFrameRecord>& records,
                          const std::vector<std::uint64_t>& traffic, const MeshShape& mesh,
-                         const MachineParams& machine, RedistributionSource source) {
+                         const MachineParams& machine, RedistributionSource source,
+                         const std::vector<std::vector<std::uint64_t>>& round_traffic) {
   DELTACAST_CHECK(!records.empty());
   const auto n = records.size();
   DELTACAST_CHECK_EQ(traffic.size(), n * n);
@@ -124,6 +125,20 @@ FrameReport reduce_frame(int frame, const std::vector<RankFrameRecord>& records,
   }
   const int ranks = static_cast<int>(n);
   f.redistribution = predict_redistribution(mesh, traffic, ranks, machine);
+  if (!round_traffic.empty()) {
+    RedistributionPrediction& sum = f.redistribution;
+    sum.formula_s = sum.routed_s = sum.link_s = sum.node_s = sum.overhead_s = 0.0;
+    for (const std::vector<std::uint64_t>& round : round_traffic) {
+      DELTACAST_CHECK_EQ(round.size(), n * n);
+      f.rounds.push_back(predict_redistribution(mesh, round, ranks, machine));
+      const RedistributionPrediction& p = f.rounds.back();
+      sum.formula_s += p.formula_s;
+      sum.routed_s += p.routed_s;
+      sum.link_s += p.link_s;
+      sum.node_s += p.node_s;
+      sum.overhead_s += p.overhead_s;
+    }
+  }
   f.gather = predict_redistribution(mesh, gather_traffic, ranks, machine);
   f.source = source;
   const auto render = static_cast<int>(Phase::Render);

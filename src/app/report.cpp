@@ -105,6 +105,18 @@ void print_frame_row(std::ostream& out, const FrameReport& f, bool with_header) 
                 1e3 * f.redistribution.formula_s, 1e3 * f.redistribution.routed_s, f.emulated_fps(),
                 f.wall_fps());
   out << line;
+  // A multi-round composite: each round under the frame's row, the row's figures their sums.
+  for (std::size_t k = 0; k < f.rounds.size(); ++k) {
+    const RedistributionPrediction& p = f.rounds[k];
+    std::snprintf(
+        line, sizeof line,
+        "      round %-2zu                        | %8.3f %6llu %11.1f | %11.3f %9.3f |\n", k,
+        static_cast<double>(p.traffic.total_bytes) / 1e6,
+        static_cast<unsigned long long>(p.traffic.message_count),
+        static_cast<double>(p.traffic.busiest_link_bytes) / 1e3, 1e3 * p.formula_s,
+        1e3 * p.routed_s);
+    out << line;
+  }
 }
 
 void print_summary(std::ostream& out, const std::vector<FrameReport>& frames,
@@ -254,6 +266,13 @@ std::string report_json(const Options& o, const std::vector<FrameReport>& frames
     };
     fj["delta_redistribution"] = prediction(f.redistribution);
     fj["delta_gather"] = prediction(f.gather);
+    fj["composite_rounds"] = nlohmann::json::array();
+    for (const RedistributionPrediction& round : f.rounds) {
+      nlohmann::json rj = prediction(round);
+      rj["bytes"] = round.traffic.total_bytes;
+      rj["messages"] = round.traffic.message_count;
+      fj["composite_rounds"].push_back(rj);
+    }
     fj["network_time_source"] = source_name(f.source);
     fj["emulated_s"] = f.emulated_s;
     fj["emulated_fps"] = f.emulated_fps();
@@ -280,7 +299,8 @@ std::string report_csv(const std::vector<FrameReport>& frames) {
        "render_imbalance,node_model,render_charged_min_s,render_charged_mean_s,"
        "render_charged_max_s,composite_charged_min_s,composite_charged_mean_s,"
        "composite_charged_max_s,shadings,interpolated_px,packed_px,unpacked_px,over_px,"
-       "gather_packed_px\n";
+       "gather_packed_px,round_bytes,round_messages,round_busiest_link_bytes,round_formula_s,"
+       "round_routed_s\n";
   s.precision(9);
   for (const FrameReport& f : frames) {
     s << f.frame << "," << f.ranks;
@@ -302,7 +322,18 @@ std::string report_csv(const std::vector<FrameReport>& frames) {
       s << "," << sp->min << "," << sp->mean << "," << sp->max;
     }
     s << "," << f.shadings << "," << f.interpolated_px << "," << f.packed_px << "," << f.unpacked_px
-      << "," << f.over_px << "," << f.gather_packed_px << "\n";
+      << "," << f.over_px << "," << f.gather_packed_px;
+    // Per composite round (empty for direct), ';' between rounds.
+    const auto rounds = [&](const auto& value) {
+      s << ",";
+      for (std::size_t k = 0; k < f.rounds.size(); ++k) s << (k ? ";" : "") << value(f.rounds[k]);
+    };
+    rounds([](const RedistributionPrediction& p) { return p.traffic.total_bytes; });
+    rounds([](const RedistributionPrediction& p) { return p.traffic.message_count; });
+    rounds([](const RedistributionPrediction& p) { return p.traffic.busiest_link_bytes; });
+    rounds([](const RedistributionPrediction& p) { return p.formula_s; });
+    rounds([](const RedistributionPrediction& p) { return p.routed_s; });
+    s << "\n";
   }
   return s.str();
 }

@@ -79,6 +79,32 @@ TEST(FrameStats, SpreadsTotalsAndEmulatedTime) {
   EXPECT_EQ(simulated.redistribution.routed_s, routed.redistribution.routed_s);
 }
 
+// A composite in rounds: each round is routed alone and the frame's times are their sums, while
+// its traffic (bytes, busiest link) is the routed total's.
+TEST(FrameStats, RoundsAreRoutedOneByOneAndTheirTimesAdd) {
+  const MeshShape mesh = near_square_mesh(3, Topology::Mesh);
+  const MachineParams machine;
+  const std::vector<std::uint64_t> first{0, 1000, 0, 0, 0, 0, 0, 0, 0};
+  const std::vector<std::uint64_t> second{0, 0, 0, 0, 0, 2000, 3000, 0, 0};
+  const FrameReport f = reduce_frame(0, three_ranks(), ring_traffic(), mesh, machine,
+                                     RedistributionSource::Routed, {first, second});
+  ASSERT_EQ(f.rounds.size(), 2u);
+  const RedistributionPrediction a = predict_redistribution(mesh, first, 3, machine);
+  const RedistributionPrediction b = predict_redistribution(mesh, second, 3, machine);
+  EXPECT_EQ(f.rounds[0].traffic.total_bytes, 1000u);
+  EXPECT_EQ(f.rounds[1].traffic.message_count, 2u);
+  EXPECT_DOUBLE_EQ(f.rounds[1].routed_s, b.routed_s);
+  EXPECT_DOUBLE_EQ(f.redistribution.routed_s, a.routed_s + b.routed_s);
+  EXPECT_DOUBLE_EQ(f.redistribution.formula_s, a.formula_s + b.formula_s);
+  EXPECT_EQ(f.redistribution.traffic.total_bytes, 6000u);
+  EXPECT_NEAR(f.emulated_s, 0.030 + a.routed_s + b.routed_s + f.gather.routed_s + 0.006, 1e-12);
+  // Apart, the rounds take longer than the one exchange of their sum would.
+  const FrameReport together =
+      reduce_frame(0, three_ranks(), ring_traffic(), mesh, machine, RedistributionSource::Routed);
+  EXPECT_TRUE(together.rounds.empty());
+  EXPECT_GT(f.redistribution.routed_s, together.redistribution.routed_s);
+}
+
 TEST(FrameStats, HostChargesAreTheThreadCpuTimes) {
   for (const RankFrameRecord& r : three_ranks()) {
     for (int p = 0; p < kPhaseCount; ++p) EXPECT_EQ(r.charged_s[p], r.phase[p].cpu_s);
