@@ -12,6 +12,14 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
+def results_folder(out, quick: bool) -> Path:
+    """Where a driver writes: --out when given, else results/, or results/quick/ (git-ignored) for
+    a --quick run, so that a quick run never replaces the committed tables."""
+    if out is not None:
+        return out
+    return ROOT / "results" / "quick" if quick else ROOT / "results"
+
+
 def default_binary() -> Path:
     return ROOT / "build" / "src" / "app" / "deltacast"
 

@@ -13,4 +13,4 @@ fi
 cmake --build "$build" -j "$(nproc)" --target deltacast
 cd "$here"
 DELTACAST_BUILD=$build "$here/scripts/run.sh" -np "${DELTACAST_DEMO_RANKS:-4}" \
-  --volume gaussian:128 --image 256x256 --output out/frame.exr --png out/frame.png "$@"
+  --volume gaussian:128 --image 256x256 --output out/frame.exr --png out/frame.png --overwrite "$@"

@@ -115,7 +115,8 @@ def main() -> int:
                     help="the simulated Delta's launcher (scripts/delta.sh, which builds it once)")
     ap.add_argument("--no-simulated", action="store_true", help="skip the simulated Delta (SMPI)")
     ap.add_argument("--no-host", action="store_true", help="skip the mpirun runs on this machine")
-    ap.add_argument("--out", type=Path, default=dr.ROOT / "results")
+    ap.add_argument("--out", type=Path, default=None,
+                    help="folder for the table, CSV and plot (results/; results/quick/ with --quick)")
     ap.add_argument("--frames", type=int, default=4)
     ap.add_argument("--images", default="128,256,512")
     ap.add_argument("--ranks", default=None, help="comma-separated rank counts")
@@ -124,6 +125,7 @@ def main() -> int:
     ap.add_argument("--compare-region", default=None,
                     help="also run every cell with this fixed --region side")
     args = ap.parse_args()
+    args.out = dr.results_folder(args.out, args.quick)
     if args.no_simulated and args.no_host:
         ap.error("--no-simulated and --no-host leave nothing to run")
 

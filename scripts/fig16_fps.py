@@ -99,7 +99,8 @@ def main() -> int:
     ap.add_argument("--deltacast", type=Path, default=dr.default_binary())
     ap.add_argument("--delta", type=Path, default=dr.default_delta(),
                     help="the simulated Delta's launcher (scripts/delta.sh, which builds it once)")
-    ap.add_argument("--out", type=Path, default=dr.ROOT / "results")
+    ap.add_argument("--out", type=Path, default=None,
+                    help="folder for the table, CSV and plot (results/; results/quick/ with --quick)")
     ap.add_argument("--frames", type=int, default=4, help="frames averaged per cell (one more is run)")
     ap.add_argument("--data", default=None, help="comma-separated cube edges, e.g. 64,128,192")
     ap.add_argument("--systems", default=None, help="comma-separated system edges, e.g. 2,3,4,5,6")
@@ -111,6 +112,7 @@ def main() -> int:
     ap.add_argument("--no-simulated", action="store_true", help="skip the simulated Delta (SMPI)")
     ap.add_argument("--no-host", action="store_true", help="skip the mpirun runs on this machine")
     args = ap.parse_args()
+    args.out = dr.results_folder(args.out, args.quick)
     if args.no_simulated and args.no_host:
         ap.error("--no-simulated and --no-host leave nothing to run")
 

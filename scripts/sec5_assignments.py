@@ -50,8 +50,10 @@ def main() -> int:
     ap.add_argument("--frames", type=int, default=4)
     ap.add_argument("--wire", default="unorm8", choices=["float32", "half", "unorm8"])
     ap.add_argument("--deltacast", type=Path, default=dr.default_binary())
-    ap.add_argument("--out", type=Path, default=dr.ROOT / "results")
+    ap.add_argument("--out", type=Path, default=None,
+                    help="folder for the table, CSV and plot (results/; results/quick/ with --quick)")
     args = ap.parse_args()
+    args.out = dr.results_folder(args.out, args.quick)
     if args.seeds < 2:
         ap.error("--seeds: give at least 2 seeds to compare")
 

@@ -86,7 +86,11 @@ struct Options {
   std::string report_path;
   ReportFormat report_format = ReportFormat::Json;
   std::string dump_local_dir;  // --dump-local: every rank's local image of every frame
+  bool overwrite = false;      // replace outputs that exist (else the run is refused)
   bool quiet = false;
+  // One line each, printed once by rank 0 before the run (not with --quiet): options that
+  // have no effect.
+  std::vector<std::string> warnings;
 };
 
 struct ParseResult {

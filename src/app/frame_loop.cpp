@@ -17,6 +17,7 @@
 #include "deltacast/gather.h"
 #include "deltacast/gaussian_field.h"
 #include "deltacast/image_io.h"
+#include "deltacast/output_paths.h"
 #include "deltacast/peak_memory.h"
 #include "deltacast/progress.h"
 #include "deltacast/ray_caster.h"
@@ -506,6 +507,9 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
   clear_progress();
   if (root && !options.quiet) print_summary(out, reports, source);
   if (root && !options.report_path.empty()) write_report(options, reports, mesh);
+  if (root && !options.quiet) {
+    if (const std::string line = outputs_written(options); !line.empty()) out << line << "\n";
+  }
   return reports;
 }
 

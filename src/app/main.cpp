@@ -160,6 +160,12 @@ int prepare(deltacast::Communicator& comm, int argc, char** argv, deltacast::Opt
     if (comm.rank() == kRoot) print_error(memory);
     return 2;
   }
+  if (comm.rank() == kRoot && !options->quiet) {
+    for (const std::string& warning : options->warnings) {
+      const std::string line = "deltacast: warning: " + warning + "\n";
+      std::cerr.write(line.data(), static_cast<std::streamsize>(line.size()));
+    }
+  }
   warn_if_threads_share_a_cpu(comm, options->render.threads);
   return -1;
 }

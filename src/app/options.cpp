@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -46,6 +47,7 @@ NodeModel parse_node_option(const std::string& text) {
   return m;
 }
 
+using detail::counted;
 using detail::parse_float;
 using detail::parse_int;
 using detail::split;
@@ -80,12 +82,15 @@ void parse_image_size(const std::string& text, CameraSpec* camera) {
   camera->height_px = h;
 }
 
+// Choices are matched without regard to case (--mode DVR is --mode dvr).
 template <class E>
 E parse_choice(const std::string& text, const std::string& option,
                const std::vector<std::pair<std::string, E>>& choices) {
+  std::string lower = text;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   std::string accepted;
   for (const auto& [name, value] : choices) {
-    if (name == text) return value;
+    if (name == lower) return value;
     accepted += (accepted.empty() ? "" : "|") + name;
   }
   throw UserError(option + " " + text + " is not known: give one of " + accepted);
@@ -127,6 +132,46 @@ auto naming_option(const std::string& option, F&& parse) {
   }
 }
 
+// Edits (insertions, deletions, substitutions, swaps of neighbours) that turn a into b.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min(
+          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+// "--frams: did you mean --frames?" for the first word that is not an option, when one option
+// is within a third of its length in edits; "" when none is that close.
+std::string closest_option_hint(const CLI::App& app, const std::vector<std::string>& extras) {
+  for (const std::string& extra : extras) {
+    if (extra.rfind("--", 0) != 0) continue;
+    const std::string typed = extra.substr(0, extra.find('='));
+    std::string best;
+    std::size_t best_distance = std::max<std::size_t>(1, (typed.size() - 2) / 3) + 1;
+    for (const CLI::Option* option : app.get_options()) {
+      for (const std::string& name : option->get_lnames()) {
+        const std::size_t distance = edit_distance(typed, "--" + name);
+        if (distance < best_distance) {
+          best_distance = distance;
+          best = "--" + name;
+        }
+      }
+    }
+    if (!best.empty()) return typed + " is not an option: did you mean " + best + "?";
+    return typed + " is not an option";
+  }
+  return "";
+}
+
 // --dump-local is created by the frame loop, after every other check has passed, so that a run
 // refused here leaves nothing behind; this makes sure that creating it will work.
 void check_dump_folder(const std::string& dir) {
@@ -157,7 +202,9 @@ ParseResult parse_options(int argc, const char* const* argv) {
   Options& o = result.options;
   CLI::App app{
       "deltacast: object-partition volume ray casting on a virtual Touchstone-Delta-style\n"
-      "multicomputer. Run it as: mpirun -np N deltacast [options]"};
+      "multicomputer. Run it as: mpirun -np N deltacast [options]\n"
+      "Outputs that exist are refused unless --overwrite is given; at the end rank 0 says\n"
+      "what it wrote."};
   app.get_formatter()->column_width(34);
 
   std::string eye, look_at, up = "0,1,0", blocks, image = "256x256", mode = "iso";
@@ -321,8 +368,52 @@ ParseResult parse_options(int argc, const char* const* argv) {
   app.add_option("--dump-local", o.dump_local_dir,
                  "folder for every rank's local image of every frame, as EXRs whose data window "
                  "is the rank's bounding rectangle (frame.NNNN.rank.RRRR.exr)");
-  app.add_flag("--quiet", o.quiet, "print nothing but errors (no table, no progress line)");
+  app.add_flag("--overwrite", o.overwrite,
+               "replace output files that exist (images, report, local images); without it an "
+               "existing one ends the run before any work");
+  app.add_flag("--quiet", o.quiet,
+               "print nothing but errors (no table, no progress line, no list of files written)");
   app.add_flag("--version", version, "print the version and exit");
+
+  // --help lists the options by section (in the order of each section's first option), then
+  // the examples.
+  const std::vector<std::pair<const char*, std::vector<const char*>>> sections{
+      {"Data",
+       {"--volume", "--dims", "--type", "--endian", "--spacing", "--header-skip", "--sources"}},
+      {"Camera",
+       {"--image", "--eye", "--look-at", "--up", "--fovy", "--ortho", "--frames", "--orbit",
+        "--camera-path"}},
+      {"Rendering",
+       {"--mode", "--iso", "--surface-colour", "--surface-opacity", "--ambient", "--diffuse",
+        "--specular", "--shininess", "--tf", "--tf-range", "--opacity-unit", "--step", "--art",
+        "--octree", "--adaptive", "--adaptive-tolerance", "--adaptive-lattice", "--threads"}},
+      {"Compositing",
+       {"--blocks", "--region", "--assign", "--seed", "--exchange", "--wire",
+        "--redistribution-only"}},
+      {"Network and timing",
+       {"--mesh", "--topology", "--link-mbps", "--node-channel-mbps", "--hop-latency-us",
+        "--message-overhead-us", "--receive-overhead-us", "--network-time", "--emulate-network",
+        "--node"}},
+      {"Output",
+       {"--output", "--no-output", "--png", "--exr-type", "--report", "--dump-local", "--overwrite",
+        "--quiet"}},
+      {"General", {"--help", "--version"}}};
+  for (const auto& [section, names] : sections) {
+    for (const char* name : names) app.get_option(name)->group(section);
+  }
+  app.footer(
+      "Examples:\n"
+      "  the built-in volume orbited in 36 frames on 8 ranks, with a report:\n"
+      "    mpirun -np 8 deltacast --frames 36 --orbit 10 --output out/frame.%04d.exr \\\n"
+      "        --png out/frame.%04d.png --report out/run.json\n"
+      "  a CT scan's bone by direct volume rendering on 4 ranks:\n"
+      "    mpirun -np 4 deltacast --volume scan.nrrd --mode dvr --tf ct-bone \\\n"
+      "        --tf-range -1024,3071 --output out/bone.exr --png out/bone.png\n"
+      "  the paper's Sec. 5 test program on 8 ranks, a 512x512 image, a 2x2x2 3D mesh:\n"
+      "    mpirun -np 8 deltacast --redistribution-only --image 512x512 --topology mesh3d \\\n"
+      "        --mesh 2x2x2 --report out/redistribution.csv\n"
+      "From the source tree, scripts/run.sh -np N [options] runs the built program under mpirun\n"
+      "with what Open MPI needs as root and with more ranks than cores.");
 
   try {
     app.parse(argc, argv);
@@ -330,6 +421,9 @@ ParseResult parse_options(int argc, const char* const* argv) {
     result.exit_now = true;
     result.message = app.help();
     return result;
+  } catch (const CLI::ExtrasError& e) {
+    const std::string hint = closest_option_hint(app, app.remaining());
+    throw UserError((hint.empty() ? std::string(e.what()) : hint) + " (see deltacast --help)");
   } catch (const CLI::ParseError& e) {
     std::string what = e.what();
     throw UserError(what + " (see deltacast --help)");
@@ -465,6 +559,26 @@ ParseResult parse_options(int argc, const char* const* argv) {
   } else if (o.render.tf.unit_distance) {
     o.render.opacity_unit = *o.render.tf.unit_distance;
   }
+  if (!o.redistribution_only) {
+    // Options of the other mode are accepted (a script may switch modes) but said to be unused.
+    const bool iso = o.render.mode == RenderMode::Iso;
+    const std::vector<const char*> dvr_only{"--tf", "--tf-range", "--opacity-unit"};
+    const std::vector<const char*> iso_only{"--iso",      "--surface-colour", "--surface-opacity",
+                                            "--ambient",  "--diffuse",        "--specular",
+                                            "--shininess"};
+    std::string unused;
+    int count = 0;
+    for (const char* name : iso ? dvr_only : iso_only) {
+      if (app.count(name) == 0) continue;
+      unused += (count++ == 0 ? "" : ", ") + std::string(name);
+    }
+    if (count > 0) {
+      o.warnings.push_back(unused + (count == 1 ? " has no effect in " : " have no effect in ") +
+                           (iso ? "iso mode (" : "dvr mode (") +
+                           (count == 1 ? "it applies" : "they apply") +
+                           (iso ? " to --mode dvr)" : " to --mode iso)"));
+    }
+  }
   require(o.render.step_vox >= 0.01f && o.render.step_vox <= 8.0f, "--step", str(o.render.step_vox),
           "give a step in [0.01, 8] voxels");
   float art_value = 0.0f;
@@ -553,6 +667,15 @@ ParseResult parse_options(int argc, const char* const* argv) {
   if (o.output.empty() && !o.no_output) {
     throw UserError("--output is empty: give an EXR file name, or --no-output");
   }
+  const auto has_extension = [](const std::string& path, const char* extension) {
+    return std::filesystem::path(path).extension() == extension;
+  };
+  if (!o.no_output && !has_extension(o.output, ".exr")) {
+    throw UserError("--output " + o.output + " does not end in .exr: give an EXR file name");
+  }
+  if (!o.png.empty() && !has_extension(o.png, ".png")) {
+    throw UserError("--png " + o.png + " does not end in .png: give a PNG file name");
+  }
   if (!o.no_output) (void)frame_path(o.output, 0, o.frames);  // checks the pattern
   if (!o.png.empty()) {
     try {
@@ -612,21 +735,17 @@ void validate_for_ranks(const Options& o, int ranks) {
     const bool too_many = b.x > ranks || b.y > ranks || b.z > ranks;
     const long long product = too_many ? 0 : static_cast<long long>(b.x) * b.y * b.z;
     if (too_many || product != ranks) {
-      s << " makes ";
-      if (too_many) {
-        s << "more than " << ranks;
-      } else {
-        s << product;
-      }
-      s << " blocks but there are " << ranks << " ranks" << accepted;
+      s << " makes " << (too_many ? "more than " : "")
+        << counted(too_many ? ranks : product, "block") << " but there "
+        << (ranks == 1 ? "is " : "are ") << counted(ranks, "rank") << accepted;
       throw UserError(s.str());
     }
   }
   const std::int64_t voxels = std::int64_t{o.dims.x} * o.dims.y * o.dims.z;
   if (ranks > voxels) {
     std::ostringstream s;
-    s << ranks << " ranks are more than the " << voxels << " voxels of --volume " << o.volume
-      << ": run at most one rank per voxel";
+    s << counted(ranks, "rank") << " are more than the " << counted(voxels, "voxel")
+      << " of --volume " << o.volume << ": run at most one rank per voxel";
     throw UserError(s.str());
   }
   if (o.blocks) {
@@ -637,8 +756,8 @@ void validate_for_ranks(const Options& o, int ranks) {
       (void)make_block_grid(o.dims, b);
     } catch (const UserError&) {
       std::ostringstream s;
-      s << ranks << " ranks split --volume " << o.volume << " into " << b.x << "," << b.y << ","
-        << b.z << " blocks, more than its voxels along an axis: give --blocks with at most "
+      s << counted(ranks, "rank") << " split --volume " << o.volume << " into " << b.x << "," << b.y
+        << "," << b.z << " blocks, more than its voxels along an axis: give --blocks with at most "
         << o.dims.x << "," << o.dims.y << "," << o.dims.z << " blocks along x,y,z";
       throw UserError(s.str());
     }

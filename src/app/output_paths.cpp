@@ -82,6 +82,10 @@ bool is_dump_name(const std::string& name, int frames, int ranks) {
   return fs::path(dump_local_path("", frame, rank)).filename().string() == name;
 }
 
+[[noreturn]] void refuse_existing(const Output& out, const std::string& other) {
+  throw UserError(out.path + " exists: give --overwrite to replace it, or " + other);
+}
+
 }  // namespace
 
 std::vector<NamedPath> input_files(const Options& o) {
@@ -159,6 +163,8 @@ void check_output_paths(const Options& o, int ranks) {
         throw UserError(out.option + " " + out.path + " is the same file as " + it->second +
                         ": give each output its own name");
       }
+      if (!o.overwrite)
+        refuse_existing(out, "another " + out.option.substr(0, out.option.find(' ')));
     }
   }
 
@@ -196,7 +202,33 @@ void check_output_paths(const Options& o, int ranks) {
       throw UserError("--dump-local " + out.path + " is the same file as " + in->second +
                       ": an output may not replace an input; give another folder");
     }
+    if (!o.overwrite) refuse_existing(out, "another --dump-local folder");
   }
+}
+
+std::string outputs_written(const Options& o) {
+  std::vector<std::string> written;
+  const auto add_frames = [&](const std::string& pattern) {
+    if (o.frames == 1) {
+      written.push_back(frame_path(pattern, 0, 1));
+    } else {
+      written.push_back(frame_path(pattern, 0, o.frames) + " to " +
+                        frame_path(pattern, o.frames - 1, o.frames) + " (" +
+                        std::to_string(o.frames) + " frames)");
+    }
+  };
+  if (!o.no_output && !o.redistribution_only) {
+    add_frames(o.output);
+    if (!o.png.empty()) add_frames(o.png);
+  }
+  if (!o.report_path.empty()) written.push_back(o.report_path);
+  if (!o.dump_local_dir.empty()) {
+    written.push_back("the local images in " + o.dump_local_dir);
+  }
+  if (written.empty()) return "";
+  std::string line = "wrote " + written.front();
+  for (std::size_t i = 1; i < written.size(); ++i) line += ", " + written[i];
+  return line;
 }
 
 }  // namespace deltacast

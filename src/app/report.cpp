@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "deltacast/image_io.h"
+#include "text_parse.h"
 
 namespace deltacast {
 
@@ -49,10 +50,10 @@ nlohmann::json spread_json(const Spread& s) {
 
 void print_run_header(std::ostream& out, const Options& o, const BlockGrid& blocks,
                       const MeshShape& mesh, RedistributionSource source, int ranks) {
-  out << "deltacast: " << ranks << " ranks, blocks " << blocks.counts.x << "x" << blocks.counts.y
-      << "x" << blocks.counts.z << " of " << o.volume << " (" << o.dims.x << "x" << o.dims.y << "x"
-      << o.dims.z << "), image " << o.camera.width_px << "x" << o.camera.height_px << ", mode "
-      << mode_name(o) << "\n";
+  out << "deltacast: " << detail::counted(ranks, "rank") << ", blocks " << blocks.counts.x << "x"
+      << blocks.counts.y << "x" << blocks.counts.z << " of " << o.volume << " (" << o.dims.x << "x"
+      << o.dims.y << "x" << o.dims.z << "), image " << o.camera.width_px << "x"
+      << o.camera.height_px << ", mode " << mode_name(o) << "\n";
   if (o.composite == CompositeScheme::Direct) {
     out << "  direct compositing: regions " << region_side_px(o, ranks) << " px"
         << (o.region_px > 0 ? "" : " (auto)") << ", " << to_string(o.assignment) << " assignment, "

@@ -10,6 +10,11 @@
 
 namespace deltacast::detail {
 
+// "1 rank", "4 ranks": a count with its noun, plural when the count is not 1.
+inline std::string counted(long long n, const std::string& noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
 // "a,b,," -> {"a", "b", "", ""}: empty fields are kept so that they can be refused.
 inline std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> parts;

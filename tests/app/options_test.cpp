@@ -623,5 +623,51 @@ TEST(FramePath, BadPatterns) {
   }
 }
 
+TEST(ParseOptionsErrors, MisspelledOptionNamesTheClosestOne) {
+  EXPECT_EQ(error_of({"--frams", "3"}),
+            "--frams is not an option: did you mean --frames? (see deltacast --help)");
+  EXPECT_EQ(error_of({"--look-ta=0,0,0"}),
+            "--look-ta is not an option: did you mean --look-at? (see deltacast --help)");
+  EXPECT_EQ(error_of({"--ovewrite"}),
+            "--ovewrite is not an option: did you mean --overwrite? (see deltacast --help)");
+  // Nothing close: no guess.
+  EXPECT_EQ(error_of({"--bogus"}), "--bogus is not an option (see deltacast --help)");
+}
+
+TEST(ParseOptions, ChoicesIgnoreCase) {
+  EXPECT_EQ(parse_ok({"--mode", "DVR"}).render.mode, RenderMode::Dvr);
+  EXPECT_EQ(parse_ok({"--mode", "Iso"}).render.mode, RenderMode::Iso);
+  expect_mentions(error_of({"--mode", "MIP"}), {"--mode MIP", "iso|dvr"});
+}
+
+TEST(ParseOptions, OptionsTheModeIgnoresGetOneWarning) {
+  EXPECT_TRUE(parse_ok({"--mode", "dvr", "--tf", "mri"}).warnings.empty());
+  EXPECT_TRUE(parse_ok({"--iso", "0.3"}).warnings.empty());
+  const std::vector<std::string> iso = parse_ok({"--tf", "mri"}).warnings;
+  ASSERT_EQ(iso.size(), 1u);
+  EXPECT_EQ(iso[0], "--tf has no effect in iso mode (it applies to --mode dvr)");
+  const std::vector<std::string> dvr =
+      parse_ok({"--mode", "dvr", "--iso", "0.3", "--shininess", "20"}).warnings;
+  ASSERT_EQ(dvr.size(), 1u);
+  EXPECT_EQ(dvr[0], "--iso, --shininess have no effect in dvr mode (they apply to --mode iso)");
+  EXPECT_TRUE(parse_ok({"--redistribution-only", "--tf", "mri"}).warnings.empty());
+}
+
+TEST(ParseOptionsErrors, OutputNamesOfTheWrongKind) {
+  EXPECT_EQ(error_of({"--png", "out/p.exr"}),
+            "--png out/p.exr does not end in .png: give a PNG file name");
+  EXPECT_EQ(error_of({"--output", "out/frame.png"}),
+            "--output out/frame.png does not end in .exr: give an EXR file name");
+  EXPECT_EQ(parse_ok({"--no-output", "--output", "x.txt"}).no_output, true);
+}
+
+TEST(ValidateForRanks, OneRankIsSingular) {
+  EXPECT_EQ(validate_error({"--blocks", "2,1,1"}, 1),
+            "--blocks 2,1,1 makes more than 1 block but there is 1 rank: give three positive "
+            "counts whose product is 1");
+  expect_mentions(validate_error({"--blocks", "1,1,1"}, 2),
+                  {"makes 1 block but there are 2 ranks"});
+}
+
 }  // namespace
 }  // namespace deltacast

@@ -13,7 +13,9 @@
 #include "deltacast/check.h"
 #include "deltacast/image_io.h"
 #include "deltacast/input_file.h"
+#include "deltacast/options.h"
 #include "deltacast/output_file.h"
+#include "deltacast/output_paths.h"
 
 namespace deltacast {
 namespace {
@@ -126,6 +128,55 @@ TEST_F(OutputFileTest, InputsMustBeRegularFiles) {
   EXPECT_THROW((void)read_regular_file(dir_.string(), "--tf"), UserError);
   EXPECT_THROW((void)read_regular_file("/dev/null", "--tf"), UserError);
   EXPECT_THROW((void)read_regular_file(at("missing"), "--tf"), UserError);
+}
+
+// An output that exists is refused unless --overwrite is given, naming the file and both ways out.
+TEST_F(OutputFileTest, ExistingOutputNeedsOverwrite) {
+  Options o;
+  o.output = at("frame.exr");
+  o.png = at("frame.png");
+  check_output_paths(o, 1);  // nothing there yet
+  std::ofstream(at("frame.png")) << "old";
+  try {
+    check_output_paths(o, 1);
+    FAIL() << "an existing --png was accepted without --overwrite";
+  } catch (const UserError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              at("frame.png") + " exists: give --overwrite to replace it, or another --png");
+  }
+  o.overwrite = true;
+  EXPECT_NO_THROW(check_output_paths(o, 1));
+  EXPECT_EQ(read(at("frame.png")), "old");  // checking touches nothing
+}
+
+TEST_F(OutputFileTest, ExistingLocalImageNeedsOverwrite) {
+  Options o;
+  o.no_output = true;
+  o.dump_local_dir = at("local");
+  fs::create_directory(at("local"));
+  std::ofstream(at("local/frame.0000.rank.0001.exr")) << "old";
+  EXPECT_NO_THROW(check_output_paths(o, 1));  // rank 1 is not in a 1-rank run
+  EXPECT_THROW(check_output_paths(o, 2), UserError);
+  o.overwrite = true;
+  EXPECT_NO_THROW(check_output_paths(o, 2));
+}
+
+TEST_F(OutputFileTest, OutputsWrittenNamesEveryKind) {
+  Options o;
+  o.output = "out/frame.exr";
+  EXPECT_EQ(outputs_written(o), "wrote out/frame.exr");
+  o.frames = 3;
+  o.output = "out/f%02d.exr";
+  o.png = "out/p.png";
+  o.report_path = "out/run.json";
+  o.dump_local_dir = "out/local";
+  EXPECT_EQ(outputs_written(o),
+            "wrote out/f00.exr to out/f02.exr (3 frames), out/p.0000.png to out/p.0002.png "
+            "(3 frames), out/run.json, the local images in out/local");
+  o.no_output = true;
+  o.report_path.clear();
+  o.dump_local_dir.clear();
+  EXPECT_EQ(outputs_written(o), "");
 }
 
 }  // namespace
