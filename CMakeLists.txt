@@ -39,6 +39,11 @@ add_subdirectory(src/mesh_map)
 add_subdirectory(src/app)
 add_subdirectory(src/sim)
 
+# cmake --install BUILD [--prefix DIR] puts the three programs in DIR/bin (default /usr/local);
+# they need no file of the source tree (the transfer-function presets are compiled in).
+include(GNUInstallDirs)
+install(TARGETS deltacast deltacast-sim deltacast-model RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 if(DELTACAST_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
   enable_testing()

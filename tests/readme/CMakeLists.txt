@@ -11,7 +11,7 @@ if(DELTACAST_SANITIZE)
 endif()
 set(readme_args --source ${PROJECT_SOURCE_DIR} --build ${CMAKE_BINARY_DIR})
 if(DELTACAST_HAVE_SMPI)
-  list(APPEND readme_args --smpi-build ${CMAKE_BINARY_DIR})
+  list(APPEND readme_args --smpi)
 endif()
 add_test(NAME readme.blocks
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_blocks_test.py ${readme_args})

@@ -9,14 +9,14 @@ a block that forgets what mpirun needs as root or on fewer cores than ranks fail
 What is changed, and why:
 - `--frames N` becomes `--frames 2` (at most), to keep the test short; everything else of each
   command line is run as written.
-- DELTACAST_BUILD points the launcher (scripts/run.sh) and the demo at the build under test, and
-  DELTACAST_SMPI_BUILD points scripts/delta.sh at it too (its SMPI variant), so that nothing is
-  compiled again in the copy.
+- build/ in the copy is a link to the build under test (what scripts/setup.sh would have made),
+  so that nothing is compiled again, and HOME is a new empty folder (a block that installs into
+  ~/.local installs there).
 - Top-level set-up and test commands are not run: scripts/setup.sh (CI runs it through
   scripts/test.sh, and it installs packages) is replaced in the copy by a script that does
   nothing, and lines that call scripts/test.sh or scripts/fuzz.sh (the test command itself, which
   CI runs) are skipped. Every other line runs, scripts/demo.sh included.
-Without --smpi-build (SimGrid missing) lines calling scripts/delta.sh are skipped and said so.
+Without --smpi (SimGrid missing) lines calling scripts/delta.sh are skipped and said so.
 """
 import argparse
 import os
@@ -85,7 +85,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--source", required=True)
     parser.add_argument("--build", required=True)
-    parser.add_argument("--smpi-build")
+    parser.add_argument("--smpi", action="store_true", help="the build has the SMPI variant")
     args = parser.parse_args()
 
     with open(os.path.join(args.source, "README.md")) as f:
@@ -93,18 +93,20 @@ def main():
     if not blocks:
         sys.exit("README.md has no shell blocks")
 
-    env = {k: v for k, v in os.environ.items() if not k.startswith("OMPI_")}
-    env["DELTACAST_BUILD"] = os.path.abspath(args.build)
-    if args.smpi_build:
-        env["DELTACAST_SMPI_BUILD"] = os.path.abspath(args.smpi_build)
+    env = {k: v for k, v in os.environ.items()
+           if not k.startswith("OMPI_") and not k.startswith("DELTACAST_")}
 
     failures, ran = [], 0
     with tempfile.TemporaryDirectory(prefix="deltacast-readme.") as work:
-        copy_tree(args.source, work)
+        tree = os.path.join(work, "tree")
+        env["HOME"] = os.path.join(work, "home")
+        os.makedirs(env["HOME"])
+        copy_tree(args.source, tree)
+        os.symlink(os.path.abspath(args.build), os.path.join(tree, "build"))
         for start, block in blocks:
             lines = []
             for command in command_lines(block):
-                if SKIPPED.match(command) or (not args.smpi_build and "scripts/delta.sh" in command):
+                if SKIPPED.match(command) or (not args.smpi and "scripts/delta.sh" in command):
                     print(f"README.md:{start}: skipped: {command.strip()}")
                     continue
                 lines.append(cap_frames(command))
@@ -112,7 +114,7 @@ def main():
                 continue
             script = "\n".join(lines) + "\n"
             began = time.monotonic()
-            run = subprocess.run(["bash", "-e", "-o", "pipefail", "-c", script], cwd=work, env=env,
+            run = subprocess.run(["bash", "-e", "-o", "pipefail", "-c", script], cwd=tree, env=env,
                                  stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
             ran += 1
             verdict = "ok" if run.returncode == 0 else f"FAILED (exit {run.returncode})"
