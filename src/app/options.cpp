@@ -246,7 +246,10 @@ ParseResult parse_options(int argc, const char* const* argv) {
                  "over --frames; instead of --eye/--look-at/--up/--fovy/--orbit/--ortho");
   app.add_option("--mode", mode, "iso (isosurface) | dvr (direct volume rendering)")
       ->capture_default_str();
-  app.add_option("--iso", o.render.iso.value, "isovalue (iso mode)")->capture_default_str();
+  app.add_option("--iso", o.render.iso.value,
+                 "isovalue (iso mode); for file volumes the default is the middle of the data's "
+                 "range")
+      ->capture_default_str();
   app.add_option("--surface-colour", surface_colour, "isosurface colour R,G,B in [0,1]")
       ->capture_default_str();
   app.add_option("--surface-opacity", o.render.iso.opacity,
@@ -273,6 +276,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
       ->capture_default_str();
   app.add_option("--art", art,
                  "adaptive ray termination: stop a ray at this opacity; 1 = off (exact)")
+      ->type_name("FLOAT")
       ->capture_default_str();
   std::string octree = "on", adaptive = "off";
   app.add_option("--octree", octree, "min/max octree empty-space skipping: on | off (exact)")

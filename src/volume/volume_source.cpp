@@ -8,6 +8,7 @@
 #include "deltacast/check.h"
 #include "deltacast/nrrd.h"
 #include "deltacast/raw_reader.h"
+#include "posix_file.h"
 
 namespace deltacast {
 
@@ -116,6 +117,8 @@ std::unique_ptr<VolumeSource> open_volume(const std::string& volume_option,
   }
   if (ext == ".raw") {
     if (!raw_options_or_null) {
+      // A file that cannot be read says so before its layout is asked for.
+      (void)detail::PosixFile(volume_option);
       throw UserError("--volume " + volume_option +
                       " is a raw file: give its layout with --dims X,Y,Z and --type T (and "
                       "--endian, --spacing, --header-skip where needed)");

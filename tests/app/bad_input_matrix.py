@@ -83,6 +83,8 @@ FILE_CASES = [
     Case("raw_dims_zero", replace={"--volume": "{inputs}/v.raw"},
          extra=["--dims", "0,4,4", "--type", "uint8"], files={"v.raw": b"\0" * 64},
          expect=["--dims", "0,4,4"]),
+    Case("raw_file_missing_without_dims", replace={"--volume": "{inputs}/none.raw"},
+         expect=["none.raw", "cannot open it"]),
     Case("raw_without_type", replace={"--volume": "{inputs}/v.raw"}, extra=["--dims", "4,4,4"],
          files={"v.raw": b"\0" * 64}, expect=["--type"]),
     Case("raw_nan_value", replace={"--volume": "{inputs}/nan.raw"},

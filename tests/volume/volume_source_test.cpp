@@ -72,6 +72,10 @@ TEST(VolumeSource, OpenVolumeDecidesByName) {
       contains(user_error_of([&] { open_volume("gaussian:0", nullptr, ""); }), "gaussian:SIZE"));
   EXPECT_TRUE(contains(user_error_of([&] { open_volume(dir.file("gone.nhdr"), nullptr, ""); }),
                        "gone.nhdr"));
+  // A raw file that is missing says so, not that its layout is missing.
+  const std::string gone = user_error_of([&] { open_volume(dir.file("gone.raw"), nullptr, ""); });
+  EXPECT_TRUE(contains(gone, "gone.raw: cannot open it")) << gone;
+  EXPECT_FALSE(contains(gone, "--dims")) << gone;
 }
 
 TEST(VolumeSource, ValueRangeMerges) {
