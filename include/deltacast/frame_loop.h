@@ -65,8 +65,8 @@ struct FrameResult {
   Image frame;  // the whole screen at the root, empty elsewhere (and in redistribution-only runs)
   RankFrameRecord record;
   std::vector<std::uint64_t> bytes_to;  // redistribution bytes to each rank
-  // --composite binary-swap: each round's bytes to each rank (bytes_to is their sum); empty for
-  // direct, whose redistribution is one round.
+  // --composite binary-swap or radix-k: each round's bytes to each rank (bytes_to is their sum);
+  // empty for direct, whose redistribution is one round.
   std::vector<std::vector<std::uint64_t>> round_bytes_to;
   Image local;  // this rank's local image, kept only with --dump-local
 };
@@ -106,8 +106,8 @@ class FramePipeline {
   // `seconds` is the sum over `rounds` of the routed prediction for each round's bytes_to of every
   // rank (collective; every rank passes the same number of rounds).
   void hold_for_network(const std::vector<std::vector<std::uint64_t>>& rounds, double start_wall_s);
-  // --composite binary-swap: the swap rounds (timed as the redistribution), the composite phase's
-  // counts and the gather of the parts.
+  // --composite binary-swap or radix-k: the rounds (timed as the redistribution), the composite
+  // phase's counts and the gather of the parts.
   void swap_and_gather(const Camera& camera, const LocalImage& local, FrameResult& result);
   std::vector<int> visibility_ranks(const Camera& camera) const;
   // The gather phase around `gather_frame` (collective): its bytes, time and, with

@@ -12,7 +12,6 @@
 
 #include <glm/glm.hpp>
 
-#include "deltacast/binary_swap.h"
 #include "deltacast/camera.h"
 #include "deltacast/camera_path.h"
 #include "deltacast/exchange.h"
@@ -22,6 +21,7 @@
 #include "deltacast/raw_reader.h"
 #include "deltacast/ray_caster.h"
 #include "deltacast/regions.h"
+#include "deltacast/swap_composite.h"
 
 namespace deltacast {
 
@@ -65,7 +65,7 @@ struct Options {
   std::uint64_t seed = 1;
   ExchangeMethod exchange = ExchangeMethod::PointToPoint;  // measured faster, docs/ARCHITECTURE.md
   WirePixelFormat wire_format = WirePixelFormat::Float32;
-  CompositeScheme composite = CompositeScheme::Direct;
+  CompositeChoice composite;  // --composite, direct by default
   bool redistribution_only = false;
   // Virtual Delta
   std::string mesh_text = "auto";

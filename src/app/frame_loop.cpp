@@ -11,7 +11,6 @@
 #include <sstream>
 #include <thread>
 
-#include "deltacast/binary_swap.h"
 #include "deltacast/compositing.h"
 #include "deltacast/exchange.h"
 #include "deltacast/gather.h"
@@ -23,6 +22,7 @@
 #include "deltacast/ray_caster.h"
 #include "deltacast/regions.h"
 #include "deltacast/report.h"
+#include "deltacast/swap_composite.h"
 #include "deltacast/visibility.h"
 #include "deltacast/volume_spec.h"
 #include "deltacast/voxel_block.h"
@@ -276,7 +276,8 @@ void FramePipeline::swap_and_gather(const Camera& camera, const LocalImage& loca
   {
     const PhaseClock clock(comm_);
     const double start = comm_.now();
-    swapped = binary_swap(comm_, local, regions_.screen(), ranks, options_.wire_format, &ss);
+    swapped = swap_composite(comm_, local, regions_.screen(), ranks, options_.composite,
+                             options_.wire_format, &ss);
     for (const SwapRound& round : ss.rounds) result.round_bytes_to.push_back(round.bytes_to);
     if (options_.emulate_network) hold_for_network(result.round_bytes_to, start);
     rec.phase[static_cast<int>(Phase::Redistribute)] = clock.elapsed();
@@ -300,7 +301,8 @@ void FramePipeline::swap_and_gather(const Camera& camera, const LocalImage& loca
     end_compute_phase(comm_, clock, 0.0, true, options_.node, Phase::Composite, rec);
   }
   result.frame = timed_gather(rec, [&] {
-    return gather_swap_parts(comm_, regions_.screen(), swapped, kRoot, options_.wire_format);
+    return gather_swap_parts(comm_, regions_.screen(), options_.composite, swapped, kRoot,
+                             options_.wire_format);
   });
 }
 
@@ -353,7 +355,7 @@ FrameResult FramePipeline::render(const Camera& camera) {
                       options_.node, Phase::Render, rec);
   }
 
-  if (options_.composite == CompositeScheme::BinarySwap) {
+  if (options_.composite.scheme != CompositeScheme::Direct) {
     swap_and_gather(camera, local, result);
     rec.frame_wall_s = frame_clock.elapsed().wall_s;
     rec.peak_rss_bytes = peak_rss_bytes();

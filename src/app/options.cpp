@@ -313,7 +313,8 @@ ParseResult parse_options(int argc, const char* const* argv) {
                  "compositing scheme: direct (send each region's fragments to its owner, the "
                  "paper's) | binary-swap (log2 rounds in visibility order; with a rank count that "
                  "is not a power of two the extra ranks first fold their image into the rank just "
-                 "in front of them)")
+                 "in front of them) | radix-k[:K1,K2,...] (rounds of groups of K ranks, factors "
+                 "multiplying to the rank count; without them chosen as IceT does, 8 where it can)")
       ->capture_default_str();
   std::string wire = "float32";
   app.add_option("--wire", wire,
@@ -601,7 +602,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
   }
   o.assignment = naming_option("--assign", [&] { return parse_assignment(assign); });
   o.exchange = naming_option("--exchange", [&] { return parse_exchange_method(exchange); });
-  o.composite = naming_option("--composite", [&] { return parse_composite_scheme(composite); });
+  o.composite = naming_option("--composite", [&] { return parse_composite_choice(composite); });
   o.topology = parse_topology(topology);
   // Bounded so that the modelled times stay finite and --emulate-network's hold is a real wait
   // (a latency of 1e300 us would overflow the sleep and skip it): 1 kB/s to 1 PB/s, up to 1 s.
@@ -725,6 +726,7 @@ void validate_for_simulated_clock(const Options& o) {
 }
 
 void validate_for_ranks(const Options& o, int ranks) {
+  check_composite_choice(o.composite, ranks);
   if (o.blocks) {
     const glm::ivec3 b = *o.blocks;
     std::ostringstream s;

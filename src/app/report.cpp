@@ -54,13 +54,13 @@ void print_run_header(std::ostream& out, const Options& o, const BlockGrid& bloc
       << blocks.counts.y << "x" << blocks.counts.z << " of " << o.volume << " (" << o.dims.x << "x"
       << o.dims.y << "x" << o.dims.z << "), image " << o.camera.width_px << "x"
       << o.camera.height_px << ", mode " << mode_name(o) << "\n";
-  if (o.composite == CompositeScheme::Direct) {
+  if (o.composite.scheme == CompositeScheme::Direct) {
     out << "  direct compositing: regions " << region_side_px(o, ranks) << " px"
         << (o.region_px > 0 ? "" : " (auto)") << ", " << to_string(o.assignment) << " assignment, "
         << to_string(o.exchange) << " exchange";
   } else {
-    out << "  " << to_string(o.composite) << " compositing: " << swap_round_count(ranks)
-        << " round(s)";
+    out << "  " << to_string(resolved_composite(o.composite, ranks))
+        << " compositing: " << swap_round_count(o.composite, ranks) << " round(s)";
   }
   out << "; virtual " << to_string(mesh) << ", c = " << o.machine.link_bytes_per_s / 1e6
       << " MB/s; emulated network time: " << network_source_description(source) << "; compute: "
@@ -183,7 +183,7 @@ std::string report_json(const Options& o, const std::vector<FrameReport>& frames
   j["regions_per_rank"] = static_cast<double>(regions.count()) / ranks;
   j["assignment"] = std::string(to_string(o.assignment));
   j["exchange"] = std::string(to_string(o.exchange));
-  j["composite"] = std::string(to_string(o.composite));
+  j["composite"] = to_string(resolved_composite(o.composite, ranks));
   j["mesh"] = to_string(mesh);
   j["machine"] = {{"link_bytes_per_s", o.machine.link_bytes_per_s},
                   {"hop_latency_s", o.machine.hop_latency_s},

@@ -9,7 +9,7 @@ add_library(deltacast_composite
   exchange.cpp
   compositing.cpp
   gather.cpp
-  binary_swap.cpp
+  swap_composite.cpp
   fault_communicator.cpp)
 add_library(deltacast::composite ALIAS deltacast_composite)
 target_include_directories(deltacast_composite PUBLIC ${PROJECT_SOURCE_DIR}/include)

@@ -277,8 +277,9 @@ TEST(ParseOptions, Redistribution) {
   EXPECT_EQ(parse_ok({"--assign", "contiguous"}).assignment, Assignment::Contiguous);
   EXPECT_EQ(parse_ok({"--assign", "random"}).assignment, Assignment::Random);
   EXPECT_EQ(parse_ok({"--exchange", "alltoallv"}).exchange, ExchangeMethod::Alltoallv);
-  EXPECT_EQ(parse_ok({}).composite, CompositeScheme::Direct);
-  EXPECT_EQ(parse_ok({"--composite", "binary-swap"}).composite, CompositeScheme::BinarySwap);
+  EXPECT_EQ(parse_ok({}).composite.scheme, CompositeScheme::Direct);
+  EXPECT_EQ(parse_ok({"--composite", "binary-swap"}).composite.scheme, CompositeScheme::BinarySwap);
+  EXPECT_EQ(parse_ok({"--composite", "radix-k:2,4"}).composite.factors, (std::vector<int>{2, 4}));
   // A region as large as the image's longer side is still one region.
   EXPECT_EQ(parse_ok({"--image", "100x256", "--region", "256"}).region_px, 256);
   // An explicit side holds whatever the rank count; auto follows it.

@@ -8,7 +8,7 @@ deltacast_add_unit_test(NAME composite_test
     wire_pixel_format_test.cpp
     serial_communicator_test.cpp
     compositing_test.cpp
-    binary_swap_test.cpp
+    swap_composite_test.cpp
   LIBS deltacast::composite)
 
 add_executable(exchange_mpi_test exchange_mpi_test.cpp)

@@ -18,6 +18,7 @@
 #include "deltacast/gather.h"
 #include "deltacast/mpi_communicator.h"
 #include "deltacast/regions.h"
+#include "deltacast/swap_composite.h"
 
 namespace deltacast {
 namespace {
@@ -377,6 +378,49 @@ int run() {
     redistribute(*comm, real, grid, owner, ExchangeMethod::PointToPoint, &s1);
     v.expect(s0.bytes_sent == s1.bytes_sent && s0.bytes_to == s1.bytes_to,
              "zero-pixel redistribution moves the same bytes");
+  }
+
+  // Radix-k with the single factor n is direct send of n regions: on a screen of n squares side
+  // by side its strips are the regions, the j-th from the front owned by the rank at position j
+  // (here the blocks in reverse order), so every rank sends the same bytes in the same messages
+  // and the frames are identical (the same over() calls in the same order).
+  {
+    const int n = comm->size();
+    const RegionGrid grid{8 * n, 8, 8};
+    std::vector<int> visibility(static_cast<std::size_t>(n)), owner(static_cast<std::size_t>(n));
+    for (int b = 0; b < n; ++b) {
+      visibility[static_cast<std::size_t>(b)] = n - 1 - b;
+      owner[static_cast<std::size_t>(n - 1 - b)] = b;
+    }
+    const LocalImage mine = synthetic_image(comm->rank(), 8 * n, 8, 11, 0.5);
+    for (WirePixelFormat format : {WirePixelFormat::Float32, WirePixelFormat::Unorm8}) {
+      ExchangeStats direct;
+      const std::vector<Fragment> fragments =
+          redistribute(*comm, mine, grid, owner, ExchangeMethod::PointToPoint, &direct, format);
+      const Image direct_frame = gather(
+          *comm, grid, owner,
+          composite(fragments, regions_of(owner, comm->rank()), grid, visibility), 0, format);
+      const CompositeChoice one_round{CompositeScheme::RadixK,
+                                      n > 1 ? std::vector<int>{n} : std::vector<int>{}};
+      SwapStats radix;
+      const SwapResult r =
+          swap_composite(*comm, mine, grid.screen(), visibility, one_round, format, &radix);
+      const Image radix_frame = gather_swap_parts(*comm, grid.screen(), one_round, r, 0, format);
+      const std::string f(to_string(format));
+      v.expect(radix.rounds.size() == (n > 1 ? 1u : 0u), "radix-k:n has one round, " + f);
+      v.expect(radix.bytes_sent == direct.bytes_sent,
+               "radix-k:n sends direct's bytes (" + std::to_string(radix.bytes_sent) + " against " +
+                   std::to_string(direct.bytes_sent) + "), " + f);
+      v.expect(radix.messages_sent == direct.messages_sent,
+               "radix-k:n sends direct's messages, " + f);
+      v.expect(radix.bytes_to == direct.bytes_to, "radix-k:n sends each rank direct's bytes, " + f);
+      v.expect(radix.bytes_sent == std::uint64_t{0} || n > 1, "one rank sends nothing");
+      if (comm->rank() == 0) {
+        v.expect(radix_frame.rect() == direct_frame.rect() &&
+                     radix_frame.pixels() == direct_frame.pixels(),
+                 "radix-k:n composites direct's frame, " + f);
+      }
+    }
   }
 
   int failed = v.failures() > 0 ? 1 : 0;

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -95,52 +96,67 @@ Rect hull(const Rect& a, const Rect& b) {
               std::max(a.y1, b.y1)};
 }
 
-// Binary-swap bytes sent by each visibility position, counted from every position's rectangle as
-// binary_swap.h describes the scheme: the extra ranks' whole images to the rank in front, then
-// rounds in which neighbours 1, 2, 4, ... apart (among the remaining ranks) split their common
-// part across its longer side, the front one keeping the first half, and each sends its bounding
-// rectangle's pixels inside the half it leaves.
+// Bytes sent by each visibility position in binary swap or radix-k, counted from every position's
+// rectangle as swap_composite.h describes the schemes: for binary swap the extra ranks' whole
+// images to the rank in front, then (for both) rounds in which groups of k participants, 1, k1,
+// k1 k2, ... apart, cut their common part into k strips across its longer side, the j-th from the
+// front keeping the j-th, and each sends its bounding rectangle's pixels inside every other strip.
 std::vector<std::uint64_t> swap_bytes(std::vector<Rect> content, const Rect& screen,
-                                      std::uint64_t pixel_bytes) {
+                                      const CompositeChoice& choice, std::uint64_t pixel_bytes) {
   const std::size_t n = content.size();
   std::vector<std::uint64_t> bytes(n, 0);
   const auto message = [&](const Rect& r) {
     return r.empty() ? 0 : 32 + pixel_bytes * static_cast<std::uint64_t>(r.area());
   };
-  std::size_t m = 1;
-  while (2 * m <= n) m *= 2;
   struct Holder {
     std::size_t position;
     Rect content, part;
   };
   std::vector<Holder> holders;
-  for (std::size_t p = 0; p < n; ++p) {
-    if (p < 2 * (n - m) && p % 2 == 1) {
-      bytes[p] += message(content[p]);
-      holders.back().content = hull(holders.back().content, content[p]);
-    } else {
-      holders.push_back({p, content[p], screen});
-    }
-  }
-  for (std::size_t stride = 1; stride < m; stride *= 2) {
-    std::vector<Holder> next = holders;
-    for (std::size_t q = 0; q < m; ++q) {
-      const bool front = (q / stride) % 2 == 0;
-      const Holder& me = holders[q];
-      const Holder& mate = holders[front ? q + stride : q - stride];
-      const Rect& d = me.part;
-      Rect first = d, second = d;
-      if (d.width() >= d.height()) {
-        first.x1 = second.x0 = d.x0 + d.width() / 2;
+  std::vector<int> factors = resolved_composite(choice, static_cast<int>(n)).factors;
+  if (choice.scheme == CompositeScheme::BinarySwap) {
+    std::size_t m = 1;
+    while (2 * m <= n) m *= 2;
+    factors.assign(static_cast<std::size_t>(std::countr_zero(m)), 2);
+    for (std::size_t p = 0; p < n; ++p) {
+      if (p < 2 * (n - m) && p % 2 == 1) {
+        bytes[p] += message(content[p]);
+        holders.back().content = hull(holders.back().content, content[p]);
       } else {
-        first.y1 = second.y0 = d.y0 + d.height() / 2;
+        holders.push_back({p, content[p], screen});
       }
-      const Rect keep = front ? first : second, leave = front ? second : first;
-      bytes[me.position] += message(intersect(me.content, leave));
-      next[q].part = keep;
-      next[q].content = hull(intersect(me.content, keep), intersect(mate.content, keep));
+    }
+  } else {
+    for (std::size_t p = 0; p < n; ++p) holders.push_back({p, content[p], screen});
+  }
+  std::size_t stride = 1;
+  for (const int factor : factors) {
+    const auto k = static_cast<std::size_t>(factor);
+    std::vector<Holder> next = holders;
+    for (std::size_t q = 0; q < holders.size(); ++q) {
+      const std::size_t digit = (q / stride) % k, base = q - digit * stride;
+      const Rect& d = holders[q].part;
+      const bool x = d.width() >= d.height();
+      const int length = x ? d.width() : d.height();
+      const auto strip = [&](std::size_t t) {
+        Rect r = d;
+        const int lo = static_cast<int>(t * static_cast<std::size_t>(length) / k);
+        const int hi = static_cast<int>((t + 1) * static_cast<std::size_t>(length) / k);
+        (x ? r.x0 : r.y0) = (x ? d.x0 : d.y0) + lo;
+        (x ? r.x1 : r.y1) = (x ? d.x0 : d.y0) + hi;
+        return r;
+      };
+      Rect merged;
+      for (std::size_t t = 0; t < k; ++t) {
+        if (t != digit)
+          bytes[holders[q].position] += message(intersect(holders[q].content, strip(t)));
+        merged = hull(merged, intersect(holders[base + t * stride].content, strip(digit)));
+      }
+      next[q].part = strip(digit);
+      next[q].content = merged;
     }
     holders = next;
+    stride *= k;
   }
   return bytes;
 }
@@ -162,7 +178,7 @@ int run_scene(Communicator& comm, const Scene& scene) {
   const std::uint64_t expected =
       expected_bytes(rect, pipeline.regions(), owner, comm.rank(), options.wire_format);
   std::uint64_t counted = expected;
-  if (options.composite == CompositeScheme::BinarySwap) {
+  if (options.composite.scheme != CompositeScheme::Direct) {
     // Every rank's rect and visibility position, then the count above for this rank's position.
     const Rect on_screen = intersect(rect, pipeline.regions().screen());
     const std::int32_t mine[4] = {on_screen.x0, on_screen.y0, on_screen.x1, on_screen.y1};
@@ -180,9 +196,9 @@ int run_scene(Communicator& comm, const Scene& scene) {
       by_position[static_cast<std::size_t>(position[r])] = Rect{v[0], v[1], v[2], v[3]};
     }
     const std::uint64_t pixel_bytes = wire_pixel_bytes(options.wire_format);
-    counted = swap_bytes(
-        by_position, pipeline.regions().screen(),
-        pixel_bytes)[static_cast<std::size_t>(position[static_cast<std::size_t>(comm.rank())])];
+    const std::vector<std::uint64_t> by_sender =
+        swap_bytes(by_position, pipeline.regions().screen(), options.composite, pixel_bytes);
+    counted = by_sender[static_cast<std::size_t>(position[static_cast<std::size_t>(comm.rank())])];
   }
   if (result.record.bytes_sent != counted) {
     std::fprintf(stderr, "[%s] rank %d reported %llu bytes sent, counted %llu\n",
@@ -194,7 +210,10 @@ int run_scene(Communicator& comm, const Scene& scene) {
 
   if (root) {
     SerialCommunicator serial;
-    FramePipeline one(serial, options);
+    // The one-rank frame is direct's (radix-k's factors are for the rank count under test).
+    Options one_rank = options;
+    one_rank.composite = CompositeChoice{};
+    FramePipeline one(serial, one_rank);
     const Image reference = one.render(camera).frame;
     int wx = 0, wy = 0;
     const float diff = max_difference(result.frame, reference, &wx, &wy);
@@ -301,6 +320,20 @@ int main(int argc, char** argv) {
                               "gaussian:37x29x23", "--ortho", "1.3", "--eye", "-1.2,1.6,2.2"}),
                         1e-5f});
     }
+    // Radix-k with IceT's factors for the rank count, and with one group of every rank (one
+    // round, direct send of n strips).
+    for (const char* mode : {"iso", "dvr"}) {
+      const std::string m = mode;
+      scenes.push_back({m + " radix-k",
+                        with({"--mode", m, "--composite", "radix-k", "--eye", "-1.2,1.6,2.2"}),
+                        1e-5f});
+    }
+    const std::string one_round =
+        comm->size() > 1 ? "radix-k:" + std::to_string(comm->size()) : "radix-k";
+    scenes.push_back({"dvr radix-k in one round, orthographic",
+                      with({"--mode", "dvr", "--composite", one_round, "--ortho", "1.3", "--eye",
+                            "1.9,-0.7,1.4"}),
+                      1e-5f});
     scenes.push_back({"dvr binary swap, half-float wire",
                       with({"--mode", "dvr", "--composite", "binary-swap", "--wire", "half"}),
                       1e-5f + 3.0f / 2048.0f});
