@@ -34,6 +34,10 @@ PAIRS = [
      ["--assign", "interleaved", "--exchange", "p2p"], True),
     ("dvr_seed_3_vs_4_alltoallv", ["--mode", "dvr", "--assign", "random", "--seed", "3"],
      ["--mode", "dvr", "--assign", "random", "--seed", "4", "--exchange", "alltoallv"], True),
+    ("binary_swap_run_to_run", ["--mode", "dvr", "--composite", "binary-swap"],
+     ["--mode", "dvr", "--composite", "binary-swap"], True),
+    ("radix_k_run_to_run", ["--mode", "dvr", "--composite", "radix-k"],
+     ["--mode", "dvr", "--composite", "radix-k"], True),
     ("other_camera_differs", [], ["--eye", "2.2,1.3,1.9"], False),
 ]
 
