@@ -393,7 +393,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
         "--specular", "--shininess", "--tf", "--tf-range", "--opacity-unit", "--step", "--art",
         "--octree", "--adaptive", "--adaptive-tolerance", "--adaptive-lattice", "--threads"}},
       {"Compositing",
-       {"--blocks", "--region", "--assign", "--seed", "--exchange", "--wire",
+       {"--blocks", "--composite", "--region", "--assign", "--seed", "--exchange", "--wire",
         "--redistribution-only"}},
       {"Network and timing",
        {"--mesh", "--topology", "--link-mbps", "--node-channel-mbps", "--hop-latency-us",

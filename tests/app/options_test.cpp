@@ -670,5 +670,16 @@ TEST(ValidateForRanks, OneRankIsSingular) {
                   {"makes 1 block but there are 2 ranks"});
 }
 
+// Every option sits in one of the help's sections (none left in CLI11's catch-all "Options").
+TEST(ParseOptions, HelpHasSectionsAndExamples) {
+  const ParseResult r = parse({"--help"});
+  ASSERT_TRUE(r.exit_now);
+  for (const char* section : {"\nData:\n", "\nCamera:\n", "\nRendering:\n", "\nCompositing:\n",
+                              "\nNetwork and timing:\n", "\nOutput:\n", "\nExamples:\n"}) {
+    EXPECT_NE(r.message.find(section), std::string::npos) << section << " missing";
+  }
+  EXPECT_EQ(r.message.find("\nOptions:\n"), std::string::npos) << r.message;
+}
+
 }  // namespace
 }  // namespace deltacast
