@@ -3,8 +3,10 @@
 # Usage: scripts/test.sh [--normal] [--sanitize] [--fuzz] [--all] [ctest args...]
 #   (no flag)   all three below in turn (what CI runs): build-test with warnings as errors and every
 #               test (unit, MPI, the fuzz corpora replayed), then --sanitize, then --fuzz;
-#               measured from a fresh clone on this 2-core machine: 3m14s (normal + fuzz) plus
-#               5m53s (sanitizer build and suite)
+#               measured from a fresh clone on this shared 2-core machine, no ccache, packages
+#               already installed: 42m28s in all; normal build 15m44s (under a load average of
+#               60-117 from other work), normal tests 1m49s, sanitizer build 19m06s (load 3-9),
+#               sanitizer tests 3m16s, fuzz build 2m23s, fuzz runs 19s
 #   --normal    the build-test suite only: every unit test, the MPI tests at their rank counts
 #               (1 to 8), the bad-input matrix, determinism and signal tests at 1 and 4 ranks, the
 #               fault test, the fuzz corpora replayed, and, with SimGrid installed, the SMPI
