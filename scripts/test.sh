@@ -1,24 +1,24 @@
 #!/usr/bin/env bash
 # Builds deltacast and runs its tests through ctest.
 # Usage: scripts/test.sh [--normal] [--sanitize] [--fuzz] [--all] [ctest args...]
-#   (no flag)   all three below in turn (what CI runs): build-test with warnings as errors and every
-#               test (unit, MPI, the fuzz corpora replayed), then --sanitize, then --fuzz;
-#               measured from a fresh clone on this shared 2-core machine, no ccache, packages
-#               already installed: 42m28s in all; normal build 15m44s (under a load average of
-#               60-117 from other work), normal tests 1m49s, sanitizer build 19m06s (load 3-9),
-#               sanitizer tests 3m16s, fuzz build 2m23s, fuzz runs 19s
+#   (no flag)   what CI runs: build-test with warnings as errors and every test (unit, MPI, the
+#               fuzz corpora replayed), then --sanitize (the corpora replayed again under the
+#               sanitizers); the libFuzzer run (--fuzz) only when asked, since a fresh clang build
+#               of the libraries for 5 s of fuzzing per target cost 2m42s of the test command
 #   --normal    the build-test suite only: every unit test, the MPI tests at their rank counts
 #               (1 to 8), the bad-input matrix, determinism and signal tests at 1 and 4 ranks, the
 #               fault test, the fuzz corpora replayed, and, with SimGrid installed, the SMPI
 #               variant built in the same folder (its platform checks and an 8-rank run)
-#   --sanitize  build-asan: address + undefined-behaviour sanitizers (RelWithDebInfo); every unit
+#   --sanitize  build-asan: address + undefined-behaviour sanitizers at -O1 with line tables only
+#               (-g1: stack traces keep file and line; the default -O2 -g compiled 2.4x slower,
+#               and this build was 19 of the test command's 42 minutes); every unit
 #               test and MPI test, the bad-input matrix, determinism and signal tests at 4 ranks
 #               only (every case runs there; the 1-rank copies re-test the same code and mpiexec's
 #               process handling, which the normal suite covers), no SMPI variant; LeakSanitizer
 #               on for every test but those labelled mpi
 #   --fuzz      build-fuzz: clang + libFuzzer + sanitizers; each fuzz target for
 #               DELTACAST_FUZZ_SECONDS (default 5) from its corpus (scripts/fuzz.sh runs longer)
-#   --all       the normal suite, then --sanitize, then --fuzz
+#   --all       the normal suite, then --sanitize, then --fuzz (what CI ran before)
 # Flags combine (--sanitize --fuzz runs both); ctest args go to every suite that runs.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -34,7 +34,7 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-[ $normal -eq 0 ] && [ $sanitize -eq 0 ] && [ $fuzz -eq 0 ] && normal=1 sanitize=1 fuzz=1
+[ $normal -eq 0 ] && [ $sanitize -eq 0 ] && [ $fuzz -eq 0 ] && normal=1 sanitize=1
 
 export OMPI_MCA_rmaps_base_oversubscribe=1
 if [ "$(id -u)" -eq 0 ]; then
@@ -65,7 +65,8 @@ fi
 if [ $sanitize -eq 1 ]; then
   build="$here/build-asan"
   "$here/scripts/setup.sh" "$build" -DDELTACAST_WERROR=ON -DDELTACAST_SANITIZE=ON \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDELTACAST_BUILD_BENCH=OFF
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DDELTACAST_BUILD_BENCH=OFF
   (sanitizer_env && ctest --test-dir "$build" --output-on-failure -j 2 -LE mpi "$@")
   (mpi_sanitizer_env && ctest --test-dir "$build" --output-on-failure -j 2 -L mpi "$@")
 fi
