@@ -479,7 +479,8 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
     for (const std::vector<std::uint64_t>& round_row : result.round_bytes_to) {
       const std::vector<std::byte> matrix = comm.gatherv(bytes_of(round_row), row_sizes, kRoot);
       rounds.emplace_back(matrix.size() / sizeof(std::uint64_t));
-      std::memcpy(rounds.back().data(), matrix.data(), matrix.size());
+      // Empty away from the root, where data() may be null, which memcpy must not be given.
+      if (!matrix.empty()) std::memcpy(rounds.back().data(), matrix.data(), matrix.size());
     }
 
     if (root) {
