@@ -197,26 +197,24 @@ def main() -> int:
                       f"compute priced by --node {args.node}; wall: the real frame rate here")
     notes = []
     if not args.no_simulated:
-        split = [[f"{d}^3"] + ["{:.1f} / {:.1f} / {:.1f} / {:.1f}".format(
-            by[(d, s)]["simulated_render_ms"], by[(d, s)]["simulated_redistribution_ms"],
-            by[(d, s)]["simulated_composite_ms"], by[(d, s)]["simulated_gather_ms"]) for s in systems]
-            for d in data]
-        notes += ["", "Simulated frame split, ms: render / redistribution / composite / gather "
-                  "(each the slowest node's, simulated time)", "",
-                  "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-        notes += ["| " + " | ".join(row) + " |" for row in split]
-        side = [[f"{d}^3"] + ["{:.2f} / {:.2f} · {:.1f} / {:.1f}".format(
-            by[(d, s)]["simulated_redistribution_ms"], by[(d, s)]["routed_redistribution_ms"],
-            by[(d, s)]["simulated_gather_ms"], by[(d, s)]["routed_gather_ms"]) for s in systems]
-            for d in data]
-        notes += ["", "Simulated against routed, the same frames, ms: redistribution simulated / routed · "
-                  "gather simulated / routed", "",
-                  "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-        notes += ["| " + " | ".join(row) + " |" for row in side]
-        real = [[f"{d}^3"] + [f"{by[(d, s)]['simulated_real_s']:.1f}" for s in systems] for d in data]
-        notes += ["", f"Real time of each simulation here, s ({args.frames + 1} frames):", "",
-                  "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-        notes += ["| " + " | ".join(row) + " |" for row in real]
+        def grid(title, cell):
+            """A data x system table under `title`, each cell cell(row of that cell)."""
+            lines = ["", title, "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+            return lines + ["| " + " | ".join([f"{d}^3"] + [cell(by[(d, s)]) for s in systems]) + " |"
+                            for d in data]
+
+        notes += grid("Simulated frame split, ms: render / redistribution / composite / gather "
+                      "(each the slowest node's, simulated time)",
+                      lambda r: "{:.1f} / {:.1f} / {:.1f} / {:.1f}".format(
+                          r["simulated_render_ms"], r["simulated_redistribution_ms"],
+                          r["simulated_composite_ms"], r["simulated_gather_ms"]))
+        notes += grid("Simulated against routed, the same frames, ms: redistribution simulated / routed · "
+                      "gather simulated / routed",
+                      lambda r: "{:.2f} / {:.2f} · {:.1f} / {:.1f}".format(
+                          r["simulated_redistribution_ms"], r["routed_redistribution_ms"],
+                          r["simulated_gather_ms"], r["routed_gather_ms"]))
+        notes += grid(f"Real time of each simulation here, s ({args.frames + 1} frames):",
+                      lambda r: f"{r['simulated_real_s']:.1f}")
         total = sum(r["simulated_real_s"] for r in rows)
         biggest = max(systems) ** 3
         per_frame = [r["simulated_real_s"] / r["simulated_frames"] for r in rows if r["ranks"] == biggest]
