@@ -35,7 +35,33 @@ if(DELTACAST_SANITIZE)
 endif()
 add_library(deltacast::sanitize ALIAS deltacast_sanitize)
 
-# Common settings of a deltacast library or executable target.
+# Common settings of a deltacast library or executable target. They are the build's own: an
+# installed library does not pass them on (BUILD_INTERFACE).
 function(deltacast_target_defaults target)
-  target_link_libraries(${target} PRIVATE deltacast::warnings deltacast::sanitize deltacast_float)
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:deltacast_warnings>
+                        $<BUILD_INTERFACE:deltacast_sanitize> $<BUILD_INTERFACE:deltacast_float>)
+endfunction()
+
+# deltacast_add_library(LAYER SOURCES a.cpp ... [PUBLIC deps...] [PRIVATE deps...] [INSTALL])
+# The library deltacast_LAYER (deltacast::LAYER), whose public headers are include/LAYER/deltacast/
+# and are included as "deltacast/NAME.h": a target sees the headers of the layers it links and no
+# others, so the include paths follow the dependency graph of docs/ARCHITECTURE.md. INSTALL puts
+# the library and its headers in the installed package (find_package(deltacast)).
+function(deltacast_add_library layer)
+  cmake_parse_arguments(L "INSTALL" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  set(target deltacast_${layer})
+  add_library(${target} ${L_SOURCES})
+  add_library(deltacast::${layer} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${layer})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include/${layer}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${target} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  deltacast_target_defaults(${target})
+  if(L_INSTALL)
+    install(TARGETS ${target} EXPORT deltacastTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/${layer}/deltacast
+            DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
 endfunction()

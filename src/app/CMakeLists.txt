@@ -12,26 +12,24 @@ foreach(preset IN LISTS DELTACAST_TF_PRESETS)
 endforeach()
 configure_file(tf_presets_table.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/tf_presets_table.cpp @ONLY)
 
-add_library(deltacast_app
-  camera_path.cpp
-  frame_loop.cpp
-  frame_stats.cpp
-  image_io.cpp
-  memory_budget.cpp
-  output_file.cpp
-  output_paths.cpp
-  options.cpp
-  peak_memory.cpp
-  progress.cpp
-  report.cpp
-  tf_presets.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/tf_presets_table.cpp)
-add_library(deltacast::app ALIAS deltacast_app)
-target_include_directories(deltacast_app PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(deltacast_app
+# Its headers are the program's own (not installed).
+deltacast_add_library(app
+  SOURCES
+    camera_path.cpp
+    frame_loop.cpp
+    frame_stats.cpp
+    image_io.cpp
+    memory_budget.cpp
+    output_file.cpp
+    output_paths.cpp
+    options.cpp
+    peak_memory.cpp
+    progress.cpp
+    report.cpp
+    tf_presets.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/tf_presets_table.cpp
   PUBLIC deltacast::render deltacast::composite deltacast::mesh_map deltacast::volume glm::glm
   PRIVATE OpenEXR::OpenEXR PNG::PNG CLI11::CLI11 nlohmann_json::nlohmann_json)
-deltacast_target_defaults(deltacast_app)
 
 add_executable(deltacast main.cpp)
 target_link_libraries(deltacast PRIVATE deltacast::app deltacast::mpi_communicator MPI::MPI_CXX)

@@ -1,20 +1,19 @@
 # deltacast::composite: region grid and assignment, visibility order, the communicator, the
 # fragment wire format, redistribution, ordered compositing and gather.
-add_library(deltacast_composite
-  regions.cpp
-  visibility.cpp
-  communicator.cpp
-  serial_communicator.cpp
-  wire_format.cpp
-  exchange.cpp
-  compositing.cpp
-  gather.cpp
-  swap_composite.cpp
-  fault_communicator.cpp)
-add_library(deltacast::composite ALIAS deltacast_composite)
-target_include_directories(deltacast_composite PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(deltacast_composite PUBLIC glm::glm)
-deltacast_target_defaults(deltacast_composite)
+# It uses render's image types (image.h) and nothing else of render.
+deltacast_add_library(composite INSTALL
+  SOURCES
+    regions.cpp
+    visibility.cpp
+    communicator.cpp
+    serial_communicator.cpp
+    wire_format.cpp
+    exchange.cpp
+    compositing.cpp
+    gather.cpp
+    swap_composite.cpp
+    fault_communicator.cpp
+  PUBLIC deltacast::render glm::glm)
 
 # The communicator over MPI, the one source of the folder that includes mpi.h, is a target of its
 # own so that it is built once per mpi.h: Open MPI's for the program and the MPI tests, SMPI's for

@@ -7,8 +7,8 @@
 #include <thread>
 #include <vector>
 
+#include "deltacast/clocks.h"
 #include "deltacast/ray_caster.h"
-#include "deltacast/timers.h"
 
 namespace deltacast::detail {
 

@@ -1,17 +1,15 @@
 # deltacast::sim: serial simulations of the paper's redistribution experiments (Figs. 7-12), built
 # from the renderer's own geometry (block decomposition, orthographic camera, ray-box test).
-add_library(deltacast_sim
-  sim_subsets.cpp
-  sim_rotation.cpp
-  sim_object_partition.cpp
-  sim_image_partition.cpp
-  sim_options.cpp)
-add_library(deltacast::sim ALIAS deltacast_sim)
-target_include_directories(deltacast_sim PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(deltacast_sim
+# Its headers are the programs' own (not installed).
+deltacast_add_library(sim
+  SOURCES
+    sim_subsets.cpp
+    sim_rotation.cpp
+    sim_object_partition.cpp
+    sim_image_partition.cpp
+    sim_options.cpp
   PUBLIC deltacast::render deltacast::volume glm::glm
   PRIVATE CLI11::CLI11)
-deltacast_target_defaults(deltacast_sim)
 
 add_executable(deltacast-sim sim_main.cpp)
 target_link_libraries(deltacast-sim PRIVATE deltacast::sim)
