@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <random>
+#include <string>
 #include <utility>
 
 #include "deltacast/check.h"
@@ -90,14 +91,36 @@ std::string temp_name_for(const std::string& path, const std::string& random) {
   return p.has_parent_path() ? (p.parent_path() / temp).string() : temp;
 }
 
+namespace {
+
+// The folder an output is written in, as open() takes it.
+std::string folder_of(const std::string& path) {
+  const std::filesystem::path p(path);
+  return p.has_parent_path() ? p.parent_path().string() : std::string(".");
+}
+
+}  // namespace
+
 OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   if (path_.size() + 218 >= kPathBytes) fail(path_, "the path is too long");
+  // An unnamed file in the target's folder: nothing to remove whatever ends the process.
+  fd_ = ::open(folder_of(path_).c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
+  if (fd_ >= 0) return;
+  const int error = errno;
+  // A file system without unnamed files refuses with EOPNOTSUPP (older kernels: EISDIR); a
+  // missing or unwritable folder is the user's to hear about.
+  if (error != EOPNOTSUPP && error != EISDIR) fail(path_, std::strerror(error));
+  open_named_temporary(O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC);
+  if (fd_ < 0) fail(path_, "no free temporary name beside it");
+}
+
+void OutputFile::open_named_temporary(int flags) {
   // A name taken by anything (a planted link included) only makes us draw another.
   for (int attempt = 0; attempt < 16 && fd_ < 0; ++attempt) {
     temp_ = temp_name_for(path_, random_suffix());
     // Registered before it exists, so that no moment of its life escapes the signal handler.
     slot_ = claim_slot(temp_, kFile);
-    fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    fd_ = ::open(temp_.c_str(), flags, 0666);
     if (fd_ < 0) {
       const int error = errno;
       release_slot(slot_);
@@ -105,7 +128,6 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
       if (error != EEXIST) fail(path_, std::strerror(error));
     }
   }
-  if (fd_ < 0) fail(path_, "no free temporary name beside it");
 }
 
 OutputFile::~OutputFile() {
@@ -133,8 +155,42 @@ void OutputFile::write(const std::string& text) {
   write(std::as_bytes(std::span<const char>(text.data(), text.size())));
 }
 
+bool OutputFile::link_unnamed_file(const std::string& name) {
+  // Through /proc/self/fd, which any user may do (AT_EMPTY_PATH on the descriptor itself needs
+  // CAP_DAC_READ_SEARCH). linkat() never replaces a name.
+  const std::string self = "/proc/self/fd/" + std::to_string(fd_);
+  if (::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, name.c_str(), AT_SYMLINK_FOLLOW) == 0) return true;
+  if (errno != EEXIST) fail(path_, std::strerror(errno));
+  return false;
+}
+
+void OutputFile::name_unnamed_file() {
+  // A taken name (a planted link included) only makes us draw another.
+  for (int attempt = 0; attempt < 16; ++attempt) {
+    temp_ = temp_name_for(path_, random_suffix());
+    slot_ = claim_slot(temp_, kFile);
+    if (link_unnamed_file(temp_)) return;
+    release_slot(std::exchange(slot_, -1));
+  }
+  fail(path_, "no free temporary name beside it");
+}
+
 void OutputFile::commit() {
   DELTACAST_CHECK_GE(fd_, 0);
+  if (slot_ < 0) {
+    // An unnamed file takes the target's name at once when nothing has it, so no temporary name
+    // ever exists (a process killed while the file system is slow leaves nothing either);
+    // otherwise it is named beside the target for the moment until rename() below.
+    if (link_unnamed_file(path_)) {
+      if (::close(std::exchange(fd_, -1)) != 0) {
+        const int error = errno;
+        ::unlink(path_.c_str());
+        fail(path_, std::strerror(error));
+      }
+      return;
+    }
+    name_unnamed_file();
+  }
   const int fd = std::exchange(fd_, -1);
   if (::close(fd) != 0) fail(path_, std::strerror(errno));
   // rename() would replace a link or a device node that appeared since the checks before the run.

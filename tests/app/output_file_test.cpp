@@ -1,8 +1,10 @@
-// Output files: written whole under a temporary name and renamed, never through a link or a
+// Output files: written whole as an unnamed file, then named and renamed, never through a link or a
 // device, temporaries removed on failure; input files that are not regular files refused.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -46,11 +48,10 @@ class OutputFileTest : public ::testing::Test {
 TEST_F(OutputFileTest, CommitRenamesTheWholeFileIntoPlace) {
   {
     OutputFile out(at("a.txt"));
-    EXPECT_NE(out.temp_path(), at("a.txt"));
-    EXPECT_EQ(fs::path(out.temp_path()).parent_path(), dir_);
     out.write(std::string("hello "));
     out.write(std::string("world"));
     EXPECT_FALSE(fs::exists(at("a.txt")));  // nothing at the target until commit
+    EXPECT_EQ(entries(), 0);                // and no name in the folder: the file is unnamed
     out.commit();
   }
   EXPECT_EQ(read(at("a.txt")), "hello world");
@@ -73,8 +74,24 @@ TEST_F(OutputFileTest, UncommittedFileLeavesNothing) {
   {
     OutputFile out(at("c.txt"));
     out.write(std::string("half"));
-    EXPECT_TRUE(fs::exists(out.temp_path()));
   }
+  EXPECT_EQ(entries(), 0);
+}
+
+TEST_F(OutputFileTest, KilledWriterLeavesNothing) {
+  // A writer that dies by SIGKILL in the middle of a file (nothing of it can run) leaves no
+  // temporary: the file had no name yet.
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    OutputFile out(at("k.exr"));
+    out.write(std::string("half a frame"));
+    ::raise(SIGKILL);
+    ::_exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status));
   EXPECT_EQ(entries(), 0);
 }
 
@@ -91,14 +108,18 @@ TEST_F(OutputFileTest, ReplacesARegularFileButNeverALink) {
   EXPECT_EQ(entries(), 3);  // old.txt, victim.txt, link.txt: no temporary left
 }
 
-TEST_F(OutputFileTest, TemporaryIsNewEvenWhenItsNameIsTaken) {
-  // Each temporary gets a name of its own; two at once never share one.
+TEST_F(OutputFileTest, TwoWritersOfOneTargetStayApart) {
+  // Two files for one target at once stay apart, and the second commit replaces the first.
   OutputFile a(at("same.txt"));
   OutputFile b(at("same.txt"));
-  EXPECT_NE(a.temp_path(), b.temp_path());
-  struct stat st {};
-  ASSERT_EQ(::lstat(a.temp_path().c_str(), &st), 0);
-  EXPECT_TRUE(S_ISREG(st.st_mode));
+  a.write(std::string("first"));
+  b.write(std::string("second"));
+  a.commit();
+  EXPECT_EQ(read(at("same.txt")), "first");
+  b.commit();  // onto an existing file: through a temporary beside it, renamed
+  EXPECT_EQ(fs::path(b.temp_path()).parent_path(), dir_);
+  EXPECT_EQ(read(at("same.txt")), "second");
+  EXPECT_EQ(entries(), 1);
 }
 
 TEST_F(OutputFileTest, TemporaryNameStaysWithinNameMax) {

@@ -1,12 +1,15 @@
 // Output files that appear whole or not at all, and never through what is not deltacast's own.
 //
-// An OutputFile creates a new temporary file beside its target, under a random name, with
-// O_CREAT | O_EXCL | O_NOFOLLOW: a symlink or any other file planted under that name makes the
-// creation fail (and another name is tried) instead of being followed or overwritten. The data
-// go through the file's own descriptor; commit() renames the temporary onto the target, which
-// must then be absent or a regular file, and otherwise the temporary is removed.
+// An OutputFile is written as an unnamed file in its target's folder (O_TMPFILE), so a process
+// that ends in any way before commit(), SIGKILL included, leaves nothing behind. commit() links
+// it under the target's name when nothing has that name (linkat never replaces a name), and
+// otherwise under a new random name beside the target (a symlink or any other file planted there
+// only makes it draw another), renamed onto the target, which must then be a regular file, and
+// otherwise the temporary is removed. On a file system
+// without unnamed files the temporary is made under its random name from the start, with
+// O_CREAT | O_EXCL | O_NOFOLLOW.
 //
-// While a temporary exists its name is registered with the SIGINT/SIGTERM handler that
+// While a named temporary exists its name is registered with the SIGINT/SIGTERM handler that
 // install_signal_cleanup() sets up, which removes it (and the registered folders a run made, when
 // they are empty) before the process ends by the signal.
 #pragma once
@@ -20,13 +23,16 @@ namespace deltacast {
 
 class OutputFile {
  public:
-  // Creates the temporary; throws UserError("cannot write PATH: reason").
+  // Creates the temporary (unnamed where the file system allows); throws
+  // UserError("cannot write PATH: reason").
   explicit OutputFile(std::string path);
   ~OutputFile();  // removes the temporary unless committed
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
 
   const std::string& path() const { return path_; }
+  // The temporary's name: empty while the file is unnamed, and after a commit() that linked it
+  // straight onto path().
   const std::string& temp_path() const { return temp_; }
 
   // Writes at the current position and moves it on; throws UserError naming path().
@@ -40,6 +46,10 @@ class OutputFile {
   void commit();
 
  private:
+  void open_named_temporary(int flags);
+  bool link_unnamed_file(const std::string& name);
+  void name_unnamed_file();
+
   std::string path_, temp_;
   int fd_ = -1;
   int slot_ = -1;
