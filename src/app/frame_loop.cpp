@@ -435,7 +435,8 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
       return 0;
     });
   }
-  const bool progress = root && !options.quiet && &out == &std::cout && stdout_is_terminal();
+  const bool progress = root && !options.quiet && &out == &std::cout &&
+                        stdout_is_terminal(comm.launcher_relays_output());
   // Erases the progress line before the table goes on below it.
   const auto clear_progress = [&] {
     if (progress) out << "\r\033[K";

@@ -183,7 +183,10 @@ int main(int argc, char** argv) {
   // The MPI library's threads start with SIGINT/SIGTERM blocked; after MPI_Init this handler, not
   // one the library may set, takes them, on this thread only.
   deltacast::block_terminating_signals();
-  MPI_Init(&argc, &argv);
+  // Render threads run beside the main thread, which alone calls MPI (Open MPI and SMPI both
+  // provide this level; a library that provided less would still see MPI called from one thread).
+  int provided = MPI_THREAD_SINGLE;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   deltacast::install_signal_cleanup();
   int code = 0;
   std::vector<std::filesystem::path> created;

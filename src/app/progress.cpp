@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
 
 namespace deltacast {
 
@@ -20,12 +19,9 @@ std::string progress_line(int done, int frames, double elapsed_s) {
   return line;
 }
 
-bool stdout_is_terminal() {
+bool stdout_is_terminal(bool launcher_relays_output) {
   if (::isatty(STDOUT_FILENO) != 1) return false;
-  // Open MPI gives every rank it starts a pseudo-terminal as stdout, whatever its own stdout is,
-  // and forwards what the rank writes; so under Open MPI the answer is whether mpirun (the
-  // parent of the local ranks) writes to a terminal.
-  if (std::getenv("OMPI_COMM_WORLD_RANK") == nullptr) return true;
+  if (!launcher_relays_output) return true;
   const std::string fd = "/proc/" + std::to_string(::getppid()) + "/fd/1";
   char target[256];
   const ssize_t n = ::readlink(fd.c_str(), target, sizeof target - 1);

@@ -30,6 +30,7 @@ class FaultInjectingCommunicator final : public Communicator {
   double now() const override { return inner_->now(); }
   void simulate_compute(double seconds) override { inner_->simulate_compute(seconds); }
   bool clock_is_simulated() const override { return inner_->clock_is_simulated(); }
+  bool launcher_relays_output() const override { return inner_->launcher_relays_output(); }
   void set_simulated_receive_overhead(double seconds) override {
     inner_->set_simulated_receive_overhead(seconds);
   }

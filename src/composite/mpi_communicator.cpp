@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstdlib>
 #include <numeric>
 #include <string>
 
@@ -75,6 +76,11 @@ class MpiCommunicator final : public Communicator {
   ~MpiCommunicator() override {
     int finalized = 0;
     if (MPI_Finalized(&finalized) == MPI_SUCCESS && !finalized) MPI_Comm_free(&comm_);
+  }
+
+  bool launcher_relays_output() const override {
+    // Open MPI names each rank it starts in its environment (the MPI standard has no such call).
+    return std::getenv("OMPI_COMM_WORLD_RANK") != nullptr;
   }
 
 #if defined(DELTACAST_SMPI)

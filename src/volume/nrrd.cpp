@@ -18,9 +18,9 @@
 #include "deltacast/check.h"
 #include "deltacast/quote.h"
 #include "deltacast/raw_reader.h"
+#include "deltacast/text_fields.h"
 #include "deltacast/volume_spec.h"
 #include "posix_file.h"
-#include "text_fields.h"
 
 namespace deltacast {
 

@@ -6,9 +6,9 @@
 
 #include "box_runs.h"
 #include "deltacast/check.h"
+#include "deltacast/text_fields.h"
 #include "deltacast/volume_spec.h"
 #include "posix_file.h"
-#include "text_fields.h"
 
 namespace deltacast {
 

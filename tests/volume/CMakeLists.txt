@@ -4,6 +4,7 @@ deltacast_add_unit_test(NAME volume_tests
           voxel_block_test.cpp
           gaussian_field_test.cpp
           volume_spec_test.cpp
+          text_fields_test.cpp
   LIBS deltacast::volume)
 
 # the volume file readers (each test writes its own small files into a temporary directory)

@@ -70,6 +70,10 @@ class Communicator {
   // Nothing for MPI and serial, whose receives cost what they cost; under SMPI the receiver's
   // clock advances by `seconds` as each of them completes.
   virtual void set_simulated_receive_overhead(double seconds);
+  // True when the launcher relays this rank's standard output (Open MPI's mpirun gives each rank a
+  // pseudo-terminal of its own and forwards what is written there), so that whether the output
+  // reaches a terminal is a question about the launcher's standard output, not the rank's.
+  virtual bool launcher_relays_output() const { return false; }
 
   void barrier();
 

@@ -1,8 +1,15 @@
-// Strict number parsing for options and header fields (private to deltacast::volume).
+// The one number and list parser of options, header fields and text files (internal to
+// deltacast: the libraries and programs use it; it is not part of their interfaces).
+//
+// Rules, the same everywhere: surrounding blanks are ignored, one leading '+' is allowed, the
+// whole field must be the number (decimal; no hex), and lists keep their empty fields so that
+// they can be refused.
 #pragma once
 
 #include <charconv>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,24 +24,42 @@ inline std::string_view trimmed(std::string_view s) {
   return s;
 }
 
-// The whole of `s` as an integer, or nothing.
-inline std::optional<std::int64_t> parse_int(std::string_view s) {
+// The whole of `s`, blanks and one '+' aside, as a T by std::from_chars, or nothing (out of T's
+// range included).
+template <class T>
+std::optional<T> parse_whole(std::string_view s) {
   s = trimmed(s);
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  std::int64_t v = 0;
+  T v{};
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (s.empty() || ec != std::errc() || end != s.data() + s.size()) return std::nullopt;
   return v;
 }
 
+// The whole of `s` as an integer, or nothing.
+inline std::optional<std::int64_t> parse_int(std::string_view s) {
+  return parse_whole<std::int64_t>(s);
+}
+
 // The whole of `s` as a number (nan and inf included), or nothing.
 inline std::optional<double> parse_number(std::string_view s) {
-  s = trimmed(s);
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  double v = 0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || end != s.data() + s.size()) return std::nullopt;
-  return v;
+  return parse_whole<double>(s);
+}
+
+// The whole of `s` as an int; false when it is not one or does not fit.
+inline bool parse_int(std::string_view s, int* out) {
+  const auto v = parse_whole<int>(s);
+  if (v) *out = *v;
+  return v.has_value();
+}
+
+// The whole of `s` as a finite float of normal size or zero; false for anything else (nan, inf,
+// a value beyond float's range, or one so small that float holds it only as a subnormal).
+inline bool parse_float(std::string_view s, float* out) {
+  const auto v = parse_whole<float>(s);
+  if (!v || !std::isfinite(*v) || std::fpclassify(*v) == FP_SUBNORMAL) return false;
+  *out = *v;
+  return true;
 }
 
 // Pieces of `s` between `separator`s (empty pieces kept) or, for ' ', between runs of blanks.
