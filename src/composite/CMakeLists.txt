@@ -13,7 +13,8 @@ deltacast_add_library(composite INSTALL
     gather.cpp
     swap_composite.cpp
     fault_communicator.cpp
-  PUBLIC deltacast::render glm::glm)
+  PUBLIC deltacast::render glm::glm
+  PRIVATE Imath::Imath)
 
 # The communicator over MPI, the one source of the folder that includes mpi.h, is a target of its
 # own so that it is built once per mpi.h: Open MPI's for the program and the MPI tests, SMPI's for

@@ -1,5 +1,7 @@
 #include "deltacast/wire_format.h"
 
+#include <Imath/half.h>
+
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -22,14 +24,6 @@ static_assert(sizeof(Header) == kFragmentHeaderBytes);
 
 [[noreturn]] void corrupt(std::size_t offset, const std::string& what) {
   throw InternalError("corrupt fragment message at byte " + std::to_string(offset) + ": " + what);
-}
-
-// Rounds m >> shift (shift in [1, 31]) to nearest, ties to even.
-std::uint32_t shift_right_rounded(std::uint32_t m, int shift) {
-  const std::uint32_t kept = m >> shift;
-  const std::uint32_t rest = m & ((1u << shift) - 1u);
-  const std::uint32_t halfway = 1u << (shift - 1);
-  return kept + ((rest > halfway || (rest == halfway && (kept & 1u) != 0u)) ? 1u : 0u);
 }
 
 void encode_row(std::byte* out, const Rgba* pixels, std::size_t count, WirePixelFormat format) {
@@ -121,41 +115,17 @@ std::size_t wire_pixel_bytes(WirePixelFormat format) {
   return 0;
 }
 
+// Imath's half (OpenEXR's) rounds to nearest, ties to even, and keeps NaN a NaN: what the wire
+// format specifies (tests/composite/wire_pixel_format_test.cpp checks every float against a search
+// of the halves).
 std::uint16_t half_from_float(float x) {
-  const auto bits = std::bit_cast<std::uint32_t>(x);
-  const auto sign = static_cast<std::uint16_t>((bits >> 16) & 0x8000u);
-  const std::uint32_t magnitude = bits & 0x7FFFFFFFu;
-  const auto with_sign = [sign](std::uint32_t h) { return static_cast<std::uint16_t>(sign | h); };
-  if (magnitude > 0x7F800000u) {
-    // NaN: keep the top payload bits and force the quiet bit so the payload never becomes 0.
-    return with_sign(0x7E00u | ((magnitude >> 13) & 0x3FFu));
-  }
-  // 65520 = 65504 + half an ulp: the tie rounds to the even neighbour, which is infinity.
-  if (magnitude >= 0x477FF000u) return with_sign(0x7C00u);
-  if (magnitude >= 0x38800000u) {  // >= 2^-14: a normal half
-    // Rebiasing the exponent (127 -> 15) is a subtraction on the whole field; a carry out of the
-    // mantissa while rounding correctly bumps the exponent.
-    return with_sign(shift_right_rounded(magnitude - (112u << 23), 13));
-  }
-  // Subnormal half: the value in units of 2^-24, from the float's significand with its hidden bit.
-  // Up to 2^-25 (the tie between 0 and 2^-24 goes to the even 0) everything rounds to zero.
-  if (magnitude <= 0x33000000u) return sign;
-  const std::uint32_t exponent = magnitude >> 23;  // in [102, 112]
-  const std::uint32_t significand = (magnitude & 0x7FFFFFu) | 0x800000u;
-  return with_sign(shift_right_rounded(significand, static_cast<int>(126u - exponent)));
+  return Imath::half(x).bits();
 }
 
 float float_from_half(std::uint16_t h) {
-  const std::uint32_t sign = (std::uint32_t{h} & 0x8000u) << 16;
-  const std::uint32_t exponent = (std::uint32_t{h} >> 10) & 0x1Fu;
-  const std::uint32_t mantissa = std::uint32_t{h} & 0x3FFu;
-  if (exponent == 0x1Fu) return std::bit_cast<float>(sign | 0x7F800000u | (mantissa << 13));
-  if (exponent == 0) {
-    // Zero or subnormal: mantissa * 2^-24, exact in float (a power-of-two scaling of <= 10 bits).
-    const float magnitude = static_cast<float>(mantissa) * 0x1p-24f;
-    return sign != 0 ? -magnitude : magnitude;
-  }
-  return std::bit_cast<float>(sign | ((exponent + 112u) << 23) | (mantissa << 13));
+  Imath::half v;
+  v.setBits(h);
+  return static_cast<float>(v);
 }
 
 std::uint8_t unorm8_from_float(float x) {
