@@ -4,7 +4,8 @@
 //
 //   render_bench [benchmark flags]                          the micro-benchmarks
 //   render_bench --table [--sizes 64,128,192,256] [--frames N] [--image PX] [--threads 1,2]
-//                        [--mode iso|dvr] [--accel none|art|octree|octree+art|oct+art+adaptive]
+//                        [--mode iso|dvr|dvr-shaded]
+//                        [--accel none|art|octree|octree+art|oct+art+adaptive]
 //
 // Frame time is the wall time of BlockRenderer::render for the whole volume as one block (one
 // rank), with the octree built beforehand (its build time is printed once per size) and the
@@ -237,7 +238,8 @@ int run_table(int argc, char** argv) {
       std::fprintf(
           stderr,
           "render_bench --table: unknown or incomplete option '%s'; accepted: --sizes "
-          "A,B,.. --threads A,B,.. --frames N --image PX --step VOXELS --mode iso|dvr --accel "
+          "A,B,.. --threads A,B,.. --frames N --image PX --step VOXELS --mode iso|dvr|dvr-shaded "
+          "--accel "
           "NAME\n",
           a.c_str());
       return 2;
@@ -251,7 +253,7 @@ int run_table(int argc, char** argv) {
   std::printf(
       "# default view, perspective fovy 30, %dx%d, step %.2f voxel; best and mean of %d frames\n",
       px, px, static_cast<double>(step), frames);
-  std::printf("%5s %4s %-17s %3s %9s %9s %9s %12s %10s %9s %8s %8s %8s\n", "size", "mode", "accel",
+  std::printf("%5s %10s %-17s %3s %9s %9s %9s %12s %10s %9s %8s %8s %8s\n", "size", "mode", "accel",
               "thr", "best_ms", "mean_ms", "cpu_ms", "samples", "Msamp/s", "ns/samp", "rays%",
               "image", "setup_ms");
   for (int n : sizes) {
@@ -259,14 +261,16 @@ int run_table(int argc, char** argv) {
     std::printf("# %d^3: octree built in %.1f ms (%d levels)\n", n, s.octree_build_ms,
                 s.octree.levels());
     const Camera camera(default_view(s.grid, px));
-    for (RenderMode mode : {RenderMode::Iso, RenderMode::Dvr}) {
-      const char* mode_name = mode == RenderMode::Iso ? "iso" : "dvr";
+    for (const char* mode_name : {"iso", "dvr", "dvr-shaded"}) {
+      const RenderMode mode =
+          std::strcmp(mode_name, "iso") == 0 ? RenderMode::Iso : RenderMode::Dvr;
       if (!only_mode.empty() && only_mode != mode_name) continue;
       for (const Accel& acc : accels) {
         if (!only_accel.empty() && only_accel != acc.name) continue;
         for (int threads : thread_counts) {
           RenderSettings settings;
           settings.mode = mode;
+          settings.shade = std::strcmp(mode_name, "dvr-shaded") == 0;
           settings.step_vox = step;
           settings.octree = acc.octree;
           settings.art_threshold = acc.art ? 0.98f : 1.0f;
@@ -291,7 +295,7 @@ int run_table(int argc, char** argv) {
             total += ms;
           }
           const double samples = static_cast<double>(stats.samples);
-          std::printf("%5d %4s %-17s %3d %9.2f %9.2f %9.2f %12.0f %10.1f %9.2f %8.1f %08x %8.2f\n",
+          std::printf("%5d %10s %-17s %3d %9.2f %9.2f %9.2f %12.0f %10.1f %9.2f %8.1f %08x %8.2f\n",
                       n, mode_name, acc.name, threads, best, total / frames, best_cpu, samples,
                       samples / (best * 1e3), best * 1e6 * threads / std::max(samples, 1.0),
                       100.0 * static_cast<double>(stats.rays_cast) /

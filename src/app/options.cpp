@@ -279,6 +279,11 @@ ParseResult parse_options(int argc, const char* const* argv) {
       ->type_name("FLOAT")
       ->capture_default_str();
   std::string octree = "on", adaptive = "off";
+  std::string shade = "off";
+  app.add_option("--shade", shade,
+                 "dvr: light the samples with the headlight (Blinn-Phong, the gradient's "
+                 "--ambient, --diffuse, --specular, --shininess): on | off")
+      ->capture_default_str();
   app.add_option("--octree", octree, "min/max octree empty-space skipping: on | off (exact)")
       ->capture_default_str();
   app.add_option("--adaptive", adaptive,
@@ -390,8 +395,9 @@ ParseResult parse_options(int argc, const char* const* argv) {
         "--camera-path"}},
       {"Rendering",
        {"--mode", "--iso", "--surface-colour", "--surface-opacity", "--ambient", "--diffuse",
-        "--specular", "--shininess", "--tf", "--tf-range", "--opacity-unit", "--step", "--art",
-        "--octree", "--adaptive", "--adaptive-tolerance", "--adaptive-lattice", "--threads"}},
+        "--specular", "--shininess", "--shade", "--tf", "--tf-range", "--opacity-unit", "--step",
+        "--art", "--octree", "--adaptive", "--adaptive-tolerance", "--adaptive-lattice",
+        "--threads"}},
       {"Compositing",
        {"--blocks", "--composite", "--region", "--assign", "--seed", "--exchange", "--wire",
         "--redistribution-only"}},
@@ -490,6 +496,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
   };
   o.render.octree = on_off(octree, "--octree");
   o.render.adaptive = on_off(adaptive, "--adaptive");
+  o.render.shade = on_off(shade, "--shade");
   require(o.render.adaptive_tolerance >= 0.0f && std::isfinite(o.render.adaptive_tolerance),
           "--adaptive-tolerance", str(o.render.adaptive_tolerance), "give a tolerance >= 0");
   {
@@ -567,21 +574,29 @@ ParseResult parse_options(int argc, const char* const* argv) {
   if (!o.redistribution_only) {
     // Options of the other mode are accepted (a script may switch modes) but said to be unused.
     const bool iso = o.render.mode == RenderMode::Iso;
-    const std::vector<const char*> dvr_only{"--tf", "--tf-range", "--opacity-unit"};
-    const std::vector<const char*> iso_only{"--iso",      "--surface-colour", "--surface-opacity",
-                                            "--ambient",  "--diffuse",        "--specular",
-                                            "--shininess"};
-    std::string unused;
+    // The lighting weights serve iso and shaded dvr.
+    const std::vector<const char*> dvr_only{"--tf", "--tf-range", "--opacity-unit", "--shade"};
+    const std::vector<const char*> iso_only{"--iso", "--surface-colour", "--surface-opacity"};
+    const std::vector<const char*> lighting{"--ambient", "--diffuse", "--specular", "--shininess"};
+    std::string unused, unlit;
     int count = 0;
-    for (const char* name : iso ? dvr_only : iso_only) {
-      if (app.count(name) == 0) continue;
+    const auto note = [&](const char* name) {
+      if (app.count(name) == 0) return false;
       unused += (count++ == 0 ? "" : ", ") + std::string(name);
+      return true;
+    };
+    for (const char* name : iso ? dvr_only : iso_only) note(name);
+    if (!iso && !o.render.shade) {
+      for (const char* name : lighting) {
+        if (note(name)) unlit += (unlit.empty() ? "" : ", ") + std::string(name);
+      }
     }
     if (count > 0) {
       o.warnings.push_back(unused + (count == 1 ? " has no effect in " : " have no effect in ") +
                            (iso ? "iso mode (" : "dvr mode (") +
                            (count == 1 ? "it applies" : "they apply") +
-                           (iso ? " to --mode dvr)" : " to --mode iso)"));
+                           (iso ? " to --mode dvr" : " to --mode iso") +
+                           (unlit.empty() ? "" : "; " + unlit + " also to --shade on") + ")");
     }
   }
   require(o.render.step_vox >= 0.01f && o.render.step_vox <= 8.0f, "--step", str(o.render.step_vox),

@@ -22,6 +22,7 @@
 #include "deltacast/sample_range.h"
 #include "deltacast/transfer_function.h"
 #include "deltacast/voxel_block.h"
+#include "shading.h"
 
 namespace deltacast::detail {
 
@@ -213,6 +214,90 @@ class CellSampler {
     return c0 + c.fz * (c1 - c0);
   }
 
+  // The gradient of the field at a located position, in index units and doubled (no 0.5): the
+  // trilinear interpolation, with the position's fractions, of every cell corner's central
+  // differences v[i + 1] - v[i - 1] along each axis, the neighbours' indices clamped to the volume.
+  // Inside the volume this is the central difference, one voxel either side, of the interpolated
+  // field itself (a shift by one voxel keeps the fractions); at its faces it is one-sided. Reads
+  // voxels from cell - 1 to cell + 2 on each axis.
+  glm::vec3 central_differences(const Cell& c) const {
+#if defined(__SSE2__)
+    if (c.x >= 1 && c.y >= 1 && c.z >= 1 && c.x + 3 <= dims_.x && c.y + 3 <= dims_.y &&
+        c.z + 3 <= dims_.z) {
+      return central_differences_inside(c);
+    }
+#endif
+    // Offsets of the voxels cell - 1 .. cell + 2 along each axis (index 1 is the cell's corner).
+    std::ptrdiff_t ox[4], oy[4], oz[4];
+    for (int i = 0; i < 4; ++i) {
+      ox[i] = std::clamp(c.x - 1 + i, 0, dims_.x - 1);
+      oy[i] = std::clamp(c.y - 1 + i, 0, dims_.y - 1) * sy_;
+      oz[i] = std::clamp(c.z - 1 + i, 0, dims_.z - 1) * sz_;
+    }
+    // A dims-1 axis has one corner (read() steps by 0 there): its second corner is its first.
+    if (dx_ == 0) ox[2] = ox[1];
+    if (dy_ == 0) oy[2] = oy[1];
+    if (dz_ == 0) oz[2] = oz[1];
+    const float* p = base_ + offset0_;
+    const auto v = [&](int i, int j, int k) { return p[ox[i] + oy[j] + oz[k]]; };
+    // Corner (a, b, d) of the cell, each 0 or 1, its differences along x, y and z.
+    float gx[8], gy[8], gz[8];
+    for (int n = 0; n < 8; ++n) {
+      const int a = 1 + (n & 1), b = 1 + ((n >> 1) & 1), d = 1 + (n >> 2);
+      gx[n] = v(a + 1, b, d) - v(a - 1, b, d);
+      gy[n] = v(a, b + 1, d) - v(a, b - 1, d);
+      gz[n] = v(a, b, d + 1) - v(a, b, d - 1);
+    }
+    const auto lerp = [&](const float* g) {
+      const float c00 = g[0] + c.fx * (g[1] - g[0]);
+      const float c10 = g[2] + c.fx * (g[3] - g[2]);
+      const float c01 = g[4] + c.fx * (g[5] - g[4]);
+      const float c11 = g[6] + c.fx * (g[7] - g[6]);
+      const float c0 = c00 + c.fy * (c10 - c00);
+      const float c1 = c01 + c.fy * (c11 - c01);
+      return c0 + c.fz * (c1 - c0);
+    };
+    return {lerp(gx), lerp(gy), lerp(gz)};
+  }
+
+#if defined(__SSE2__)
+  // central_differences for a cell whose neighbours are all inside the volume (no clamping), bit
+  // for bit: the same differences, each interpolated as read_lanes interpolates corner values.
+  glm::vec3 central_differences_inside(const Cell& c) const {
+    const float* p = base_ + (offset0_ + c.x + c.y * sy_ + c.z * sz_);
+    const std::ptrdiff_t y = sy_, z = sz_;
+    // The pair of voxels (x, x + 1) of a row.
+    const auto pairs = [](const float* a, const float* b) {
+      return _mm_loadh_pi(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(a))),
+                          reinterpret_cast<const __m64*>(b));
+    };
+    // Per axis, the differences at the corners (x, y, z) (x + 1, y, z) (x, y + 1, z)
+    // (x + 1, y + 1, z) in `a` and the same at z + 1 in `b`.
+    const auto along_x = [&](const float* row0, const float* row1) {
+      const __m128 l0 = _mm_loadu_ps(row0 - 1), l1 = _mm_loadu_ps(row1 - 1);
+      return _mm_sub_ps(_mm_shuffle_ps(l0, l1, _MM_SHUFFLE(3, 2, 3, 2)),
+                        _mm_shuffle_ps(l0, l1, _MM_SHUFFLE(1, 0, 1, 0)));
+    };
+    const __m128 xa = along_x(p, p + y), xb = along_x(p + z, p + z + y);
+    const __m128 ya = _mm_sub_ps(pairs(p + y, p + 2 * y), pairs(p - y, p));
+    const __m128 yb = _mm_sub_ps(pairs(p + z + y, p + z + 2 * y), pairs(p + z - y, p + z));
+    const __m128 za = _mm_sub_ps(pairs(p + z, p + z + y), pairs(p - z, p - z + y));
+    const __m128 zb = _mm_sub_ps(pairs(p + 2 * z, p + 2 * z + y), pairs(p, p + y));
+    const __m128 fx = _mm_set1_ps(c.fx), fy = _mm_set1_ps(c.fy), fz = _mm_set1_ps(c.fz);
+    const auto lerp = [&](__m128 a, __m128 b) {
+      const __m128 lo = _mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c10 c01 c11 at x
+      const __m128 hi = _mm_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1));  // and at x + 1
+      const __m128 cx = _mm_add_ps(lo, _mm_mul_ps(fx, _mm_sub_ps(hi, lo)));
+      const __m128 y0 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c01
+      const __m128 y1 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(3, 1, 3, 1));  // c10 c11
+      const __m128 cy = _mm_add_ps(y0, _mm_mul_ps(fy, _mm_sub_ps(y1, y0)));
+      const __m128 c1 = _mm_shuffle_ps(cy, cy, 0x55);
+      return _mm_cvtss_f32(_mm_add_ss(cy, _mm_mul_ss(fz, _mm_sub_ss(c1, cy))));
+    };
+    return {lerp(xa, xb), lerp(ya, yb), lerp(za, zb)};
+  }
+#endif
+
   glm::ivec3 cell(const glm::vec3& u, glm::vec3* frac) const {
     const Cell c = locate(u.x, u.y, u.z);
     *frac = {c.fx, c.fy, c.fz};
@@ -250,6 +335,7 @@ class CellSampler {
 #endif
   std::ptrdiff_t count_ = 0;  // voxels in the block
   glm::ivec3 lo_{0}, size_{0};
+  glm::ivec3 dims_{0};  // the volume's
 };
 
 // Eight samples per register (AVX2) where the processor has it: x86-64 builds with GCC or Clang,
@@ -339,6 +425,11 @@ class BlockCaster {
                       RenderStats& stats) const;
   Rgba cast_iso_lanes(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                       RenderStats& stats) const;
+  // The accumulation of a batch of the lane loops' samples k, k + 1, ... (ray_caster.cpp,
+  // accumulate_leading), each lit first when shading.
+  int accumulate_batch(const RaySetup& r, std::int64_t k, const std::int32_t* e, const float* f,
+                       int m, unsigned clear, float art, __m128* acc, bool* done,
+                       RenderStats& stats) const;
 #endif
 #if DELTACAST_WIDE_LANES
   // cast_dvr_lanes with eight samples per register; the same requirements, room for 8 more.
@@ -354,6 +445,10 @@ class BlockCaster {
   std::int64_t skip_end(const RaySetup& r, std::int64_t k, std::int64_t k_end,
                         std::uint8_t flag) const;
   Rgba cast_dvr(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi, RenderStats& stats) const;
+  // Shaded dvr: the headlight's terms for sample k, from the gradient of the interpolated field
+  // at its position by central differences one voxel apart (the same global reads in every block,
+  // within the ghost voxels), in world units.
+  LightTerms dvr_light(const RaySetup& r, std::int64_t k) const;
   Rgba cast_iso(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi, RenderStats& stats) const;
   glm::vec3 refine(const RaySetup& r, std::int64_t k, float a, float b) const;
 
@@ -364,6 +459,9 @@ class BlockCaster {
   float dt_ = 0.0f;
   float inv_dt_ = 0.0f;  // 1 / dt_, for estimates only
   StepTable table_;
+  bool shade_ = false;                // dvr with gradient shading
+  glm::vec3 half_inv_spacing_{0.0f};  // 0.5 / spacing: central differences in world units
+  float specular_floor_ = 0.0f;       // below it no highlight (shading.h, specular_floor)
 
   const MinMaxOctree* octree_ = nullptr;
   bool skipping_ = false;

@@ -17,6 +17,7 @@
 #include "adaptive_sampling.h"
 #include "block_caster.h"
 #include "contribution_mask.h"
+#include "shading.h"
 #include "workers.h"
 
 namespace deltacast {
@@ -33,6 +34,8 @@ float opacity_unit_world(const GridInfo& grid, const RenderSettings& settings) {
 }
 
 int ghost_voxels(const RenderSettings& settings) {
+  // Shaded dvr reads one voxel either side of an owned sample for its gradient, which is within
+  // what the previous sample and the isosurface's refinement already need.
   return VoxelBlock::ghost_for_reach(settings.step_vox);
 }
 
@@ -107,26 +110,10 @@ CellSampler::CellSampler(const VoxelBlock& voxels) {
   size4_y_ = _mm_set1_epi32(size.y);
 #endif
   count_ = static_cast<std::ptrdiff_t>(voxels.values().size());
+  dims_ = grid.dims;
   lo_ = lo;
   size_ = size;
 }
-
-namespace {
-
-glm::vec3 shade_iso(const glm::vec3& gradient, const glm::vec3& ray_dir, const IsoSettings& iso) {
-  const glm::vec3 light = -ray_dir;  // headlight: the light sits at the eye
-  const float len = glm::length(gradient);
-  glm::vec3 n = len > 0.0f ? -gradient / len : light;
-  if (glm::dot(n, light) < 0.0f) n = -n;  // two-sided
-  const float diffuse = std::max(glm::dot(n, light), 0.0f);
-  // With the light at the eye the half vector is the light direction itself.
-  const float specular = std::pow(diffuse, iso.shininess);
-  const glm::vec3 c =
-      iso.colour * (iso.ambient + iso.diffuse * diffuse) + glm::vec3(iso.specular * specular);
-  return glm::min(c, glm::vec3(1.0f));
-}
-
-}  // namespace
 
 BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, const Box3i& owned,
                          const RenderSettings& settings)
@@ -137,6 +124,9 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
   inv_dt_ = 1.0f / dt_;
   if (settings.mode == RenderMode::Dvr) {
     table_ = StepTable(settings.tf, dt_, opacity_unit_world(voxels.grid(), settings));
+    shade_ = settings.shade;
+    half_inv_spacing_ = 0.5f * (1.0f / voxels.grid().spacing);
+    specular_floor_ = specular_floor(settings.iso.shininess);
   }
   if (!octree_) return;
   DELTACAST_CHECK(octree_->box() == voxels.box());
@@ -412,13 +402,28 @@ namespace {
 // Front-to-back accumulation of premultiplied RGBA: acc += (1 - acc.a) * s, per channel in float,
 // the same operations whether done four channels at once or one by one.
 #if defined(__SSE2__)
+// A premultiplied sample in a register lit by the headlight's terms (light_premultiplied, in
+// scalar code, so that every path lights a sample with the same operations).
+inline __m128 lit_sample(__m128 s, const detail::LightTerms& t) {
+  alignas(16) float v[4];
+  _mm_store_ps(v, s);
+  const glm::vec4 lit = detail::light_premultiplied({v[0], v[1], v[2], v[3]}, t);
+  return _mm_setr_ps(lit.r, lit.g, lit.b, lit.a);
+}
+
+inline float alpha_of(__m128 s) {
+  return _mm_cvtss_f32(_mm_shuffle_ps(s, s, 0xff));
+}
+
 class Accumulator {
  public:
-  void add_lookup(const StepTable& table, float value) {
+  // `light(s)` returns the sample s lit (or s itself, unshaded).
+  template <class Light>
+  void add_lookup(const StepTable& table, float value, const Light& light) {
     const StepTable::Entry e = table.entry(value);
     const float* p = table.data() + 4 * static_cast<std::ptrdiff_t>(e.i);
     const __m128 a = _mm_loadu_ps(p), b = _mm_loadu_ps(p + 4);
-    const __m128 s = _mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(e.f), _mm_sub_ps(b, a)));
+    const __m128 s = light(_mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(e.f), _mm_sub_ps(b, a))));
     const __m128 w = _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(acc_, acc_, 0xff));
     acc_ = _mm_add_ps(acc_, _mm_mul_ps(w, s));
   }
@@ -435,8 +440,9 @@ class Accumulator {
 #else
 class Accumulator {
  public:
-  void add_lookup(const StepTable& table, float value) {
-    acc_ += (1.0f - acc_.a) * table.lookup(value);
+  template <class Light>
+  void add_lookup(const StepTable& table, float value, const Light& light) {
+    acc_ += (1.0f - acc_.a) * light(table.lookup(value));
   }
   float alpha() const { return acc_.a; }
   Rgba rgba() const { return {acc_.r, acc_.g, acc_.b, acc_.a}; }
@@ -463,7 +469,24 @@ Rgba BlockCaster::cast_dvr(const RaySetup& r, std::int64_t k_lo, std::int64_t k_
       }
     }
     ++taken;
-    acc.add_lookup(table_, sampler_.read(c));
+    if (shade_) {
+      // Only samples that add something are lit: a transparent one adds zero either way.
+#if defined(__SSE2__)
+      acc.add_lookup(table_, sampler_.read(c), [&](__m128 s) {
+        if (!(alpha_of(s) > 0.0f)) return s;
+        ++stats.shadings;
+        return lit_sample(s, dvr_light(r, k));
+      });
+#else
+      acc.add_lookup(table_, sampler_.read(c), [&](const glm::vec4& s) {
+        if (!(s.a > 0.0f)) return s;
+        ++stats.shadings;
+        return light_premultiplied(s, dvr_light(r, k));
+      });
+#endif
+    } else {
+      acc.add_lookup(table_, sampler_.read(c), [](const auto& s) { return s; });
+    }
     if (acc.alpha() >= art) break;
     ++k;
   }
@@ -514,13 +537,18 @@ Rgba BlockCaster::cast_iso(const RaySetup& r, std::int64_t k_lo, std::int64_t k_
   return {acc.r, acc.g, acc.b, acc.a};
 }
 
+LightTerms BlockCaster::dvr_light(const RaySetup& r, std::int64_t k) const {
+  const glm::vec3 g = sampler_.central_differences(locate(r, k));
+  return dvr_light_terms(g * half_inv_spacing_, r.dir, settings_.iso, specular_floor_);
+}
+
 bool BlockCaster::add_crossing(const RaySetup& r, std::int64_t k, bool prev_known, float prev,
                                float v, glm::vec4* acc, RenderStats& stats) const {
   ++stats.shadings;
   const IsoSettings& iso = settings_.iso;
   if (!prev_known) prev = sampler_.sample(position(r, k - 1));
   const glm::vec3 hit = refine(r, k, prev, v);
-  const glm::vec3 colour = shade_iso(voxels_.gradient_index(hit), r.dir, iso);
+  const glm::vec3 colour = shade_surface(voxels_.gradient_index(hit), r.dir, iso);
   const float a = iso.opacity;
   *acc += (1.0f - acc->a) * glm::vec4(colour * a, a);
   return acc->a >= settings_.art_threshold;
@@ -532,9 +560,12 @@ namespace {
 // The accumulation of a batch of samples (cast_dvr_lanes and cast_dvr_lanes8): the leading m,
 // in order, but for those marked in `clear`, which add nothing; sample b's table entries are e[b]
 // and e[b] + 1 with weight f[b] (StepTable::lookup). Returns the samples taken: m, or up to the one
-// whose opacity reached `art`, which sets *done.
+// whose opacity reached `art`, which sets *done. `light(b, s)` returns sample b's s lit (shaded
+// dvr) or s itself.
+template <class Light>
 inline int accumulate_leading(const StepTable& table, const std::int32_t* e, const float* f, int m,
-                              unsigned clear, float art, __m128* acc, bool* done) {
+                              unsigned clear, float art, __m128* acc, bool* done,
+                              const Light& light) {
   const __m128 one = _mm_set1_ps(1.0f);
   __m128 a = *acc;
   int taken = m;
@@ -542,7 +573,7 @@ inline int accumulate_leading(const StepTable& table, const std::int32_t* e, con
     const int b = __builtin_ctz(todo);
     const float* p = table.data() + 4 * static_cast<std::ptrdiff_t>(e[b]);
     const __m128 lo = _mm_loadu_ps(p), hi = _mm_loadu_ps(p + 4);
-    const __m128 s = _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f[b]), _mm_sub_ps(hi, lo)));
+    const __m128 s = light(b, _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f[b]), _mm_sub_ps(hi, lo))));
     a = _mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(a, a, 0xff)), s));
     if (_mm_cvtss_f32(_mm_shuffle_ps(a, a, 0xff)) >= art) {
       *done = true;
@@ -555,6 +586,21 @@ inline int accumulate_leading(const StepTable& table, const std::int32_t* e, con
 }
 
 }  // namespace
+
+int BlockCaster::accumulate_batch(const RaySetup& r, std::int64_t k, const std::int32_t* e,
+                                  const float* f, int m, unsigned clear, float art, __m128* acc,
+                                  bool* done, RenderStats& stats) const {
+  if (!shade_) {
+    return accumulate_leading(table_, e, f, m, clear, art, acc, done,
+                              [](int, __m128 s) { return s; });
+  }
+  return accumulate_leading(table_, e, f, m, clear, art, acc, done, [&](int b, __m128 s) {
+    // Only samples that add something are lit: a transparent one adds zero either way.
+    if (!(alpha_of(s) > 0.0f)) return s;
+    ++stats.shadings;
+    return lit_sample(s, dvr_light(r, k + b));
+  });
+}
 
 // Samples go four at a time, sample k + j in lane j: their positions, cells, bricks, reads and
 // table entries do not depend on the accumulator, so they are computed together, four
@@ -626,7 +672,7 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
       // Samples in the table's leading zero stretch add exactly nothing (acc + w * 0 == acc).
       const unsigned clear = static_cast<unsigned>(
           _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(clear_below, xi))));
-      const int j = accumulate_leading(table_, e, f, m, clear, art, &acc, &done);
+      const int j = accumulate_batch(r, k, e, f, m, clear, art, &acc, &done, stats);
       taken += static_cast<std::uint64_t>(j);
       k += j;
     }
@@ -752,7 +798,7 @@ __attribute__((target("avx2"))) Rgba BlockCaster::cast_dvr_lanes8(const RaySetup
       alignas(32) std::int32_t e[8];
       _mm256_store_ps(f, _mm256_sub_ps(x, _mm256_cvtepi32_ps(xi)));
       _mm256_store_si256(reinterpret_cast<__m256i*>(e), xi);
-      const int j = accumulate_leading(table_, e, f, m, clear, art, &acc, &done);
+      const int j = accumulate_batch(r, k, e, f, m, clear, art, &acc, &done, stats);
       taken += static_cast<std::uint64_t>(j);
       k += j;
     }

@@ -110,6 +110,7 @@ TEST(ParseOptions, Defaults) {
   EXPECT_EQ(o.render.mode, RenderMode::Iso);
   EXPECT_FLOAT_EQ(o.render.art_threshold, 0.98f);
   EXPECT_FLOAT_EQ(o.render.step_vox, 0.5f);
+  EXPECT_FALSE(o.render.shade);
   EXPECT_EQ(o.region_px, 0);  // auto
   // 256x256: 16 px (256 regions) up to 16 ranks, then the side shrinks to keep 4 per rank.
   EXPECT_EQ(region_side_px(o, 8), 16);
@@ -173,6 +174,9 @@ TEST(ParseOptions, Rendering) {
   EXPECT_EQ(dvr.render.mode, RenderMode::Dvr);
   EXPECT_FLOAT_EQ(dvr.render.art_threshold, 1.0f);
   EXPECT_FLOAT_EQ(dvr.render.step_vox, 1.25f);
+  EXPECT_FALSE(dvr.render.shade);
+  EXPECT_TRUE(parse_ok({"--mode", "dvr", "--shade", "on"}).render.shade);
+  EXPECT_FALSE(parse_ok({"--mode", "dvr", "--shade", "off"}).render.shade);
 
   const Options iso = parse_ok({"--iso", "0.3", "--surface-colour", "0.1,0.2,0.3",
                                 "--surface-opacity", "0.5", "--ambient", "0.2", "--diffuse", "0.6",
@@ -380,6 +384,7 @@ TEST(ParseOptions, HelpListsEveryOption) {
                                "--diffuse",
                                "--specular",
                                "--shininess",
+                               "--shade",
                                "--tf",
                                "--opacity-unit",
                                "--step",
@@ -495,6 +500,8 @@ TEST(ParseOptionsErrors, Rendering) {
   expect_mentions(error_of({"--specular", "1.1"}), {"--specular", "1.1"});
   expect_mentions(error_of({"--shininess", "0.5"}), {"--shininess", "0.5"});
   expect_mentions(error_of({"--opacity-unit", "0"}), {"--opacity-unit", "0"});
+  EXPECT_EQ(error_of({"--mode", "dvr", "--shade", "yes"}),
+            "--shade yes is not known: give on or off");
 }
 
 TEST(ParseOptionsErrors, Files) {
@@ -650,7 +657,19 @@ TEST(ParseOptions, OptionsTheModeIgnoresGetOneWarning) {
   const std::vector<std::string> dvr =
       parse_ok({"--mode", "dvr", "--iso", "0.3", "--shininess", "20"}).warnings;
   ASSERT_EQ(dvr.size(), 1u);
-  EXPECT_EQ(dvr[0], "--iso, --shininess have no effect in dvr mode (they apply to --mode iso)");
+  EXPECT_EQ(dvr[0],
+            "--iso, --shininess have no effect in dvr mode (they apply to --mode iso; --shininess "
+            "also to --shade on)");
+  // Shaded dvr uses the lighting weights; iso has no use for --shade.
+  EXPECT_TRUE(parse_ok({"--mode", "dvr", "--shade", "on", "--shininess", "20", "--ambient", "0.3"})
+                  .warnings.empty());
+  const std::vector<std::string> shaded =
+      parse_ok({"--mode", "dvr", "--shade", "on", "--iso", "0.3", "--diffuse", "0.5"}).warnings;
+  ASSERT_EQ(shaded.size(), 1u);
+  EXPECT_EQ(shaded[0], "--iso has no effect in dvr mode (it applies to --mode iso)");
+  const std::vector<std::string> iso_shade = parse_ok({"--shade", "on"}).warnings;
+  ASSERT_EQ(iso_shade.size(), 1u);
+  EXPECT_EQ(iso_shade[0], "--shade has no effect in iso mode (it applies to --mode dvr)");
   EXPECT_TRUE(parse_ok({"--redistribution-only", "--tf", "mri"}).warnings.empty());
 }
 

@@ -304,6 +304,17 @@ int main(int argc, char** argv) {
       scenes.push_back({m + " p2p exchange, contiguous regions",
                         with({"--mode", m, "--exchange", "p2p", "--assign", "contiguous"}), 1e-5f});
     }
+    // Shaded dvr lights each sample from the same global voxel reads whichever block takes it.
+    scenes.push_back(
+        {"dvr shaded, oblique perspective", with({"--mode", "dvr", "--shade", "on"}), 1e-5f});
+    scenes.push_back({"dvr shaded, eye inside the volume, 2 threads",
+                      with({"--mode", "dvr", "--shade", "on", "--eye", "0.45,0.52,0.57",
+                            "--look-at", "0.7,0.3,0.2", "--fovy", "80", "--threads", "2"}),
+                      1e-5f});
+    scenes.push_back({"dvr shaded, non-cubic volume, orthographic, octree off",
+                      with({"--mode", "dvr", "--shade", "on", "--volume", "gaussian:37x29x23",
+                            "--ortho", "1.3", "--eye", "-1.2,1.6,2.2", "--octree", "off"}),
+                      1e-5f});
     // Binary swap composites the same blocks in the same visibility order, in another grouping:
     // over() is associative, so only float rounding (and the wire format's, once per round)
     // separates its frame from the one-rank one.
@@ -368,6 +379,11 @@ int main(int argc, char** argv) {
                         1e-5f});
       scenes.push_back({m + " NRRD file", with({"--mode", m, "--volume", stem + ".nrrd"}), 1e-5f});
     }
+    scenes.push_back(
+        {"dvr shaded, raw file, anisotropic spacing",
+         with({"--mode", "dvr", "--shade", "on", "--volume", stem + ".raw", "--dims", "23,17,29",
+               "--type", "uint16", "--endian", "big", "--spacing", "1,1.5,0.75"}),
+         1e-5f});
     for (const Scene& s : scenes) {
       try {
         failures += run_scene(*comm, s);

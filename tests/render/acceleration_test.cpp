@@ -99,6 +99,11 @@ std::vector<Case> cases(float data_max) {
       out.push_back({"dvr default" + suffix, s});
       s.tf = banded_tf();
       out.push_back({"dvr banded" + suffix, s});
+      s.shade = true;
+      out.push_back({"dvr banded shaded" + suffix, s});
+      s.tf = default_transfer_function();
+      out.push_back({"dvr default shaded" + suffix, s});
+      s.shade = false;
     }
   }
   return out;
@@ -160,10 +165,12 @@ TEST(Threads, OneAndThreeThreadsGiveBitIdenticalImages) {
   const MinMaxOctree octree(whole);
   for (const View& view : views(grid, 57, 43)) {
     const Camera camera(view.spec);
-    for (RenderMode mode : {RenderMode::Iso, RenderMode::Dvr}) {
+    for (int m = 0; m < 3; ++m) {
+      const RenderMode mode = m == 0 ? RenderMode::Iso : RenderMode::Dvr;
       for (bool adaptive : {false, true}) {
         RenderSettings s;
         s.mode = mode;
+        s.shade = m == 2;
         s.adaptive = adaptive;
         RenderStats one_stats, three_stats;
         s.threads = 1;
@@ -178,10 +185,14 @@ TEST(Threads, OneAndThreeThreadsGiveBitIdenticalImages) {
         EXPECT_EQ(one_stats.shadings, three_stats.shadings);
         EXPECT_EQ(one_stats.interpolated_px, three_stats.interpolated_px);
         EXPECT_EQ(one_stats.pixels, three_stats.pixels);
-        // Opaque surfaces end their rays: at most one shading per ray; dvr shades nothing.
+        // Opaque surfaces end their rays: at most one shading per ray; unshaded dvr shades
+        // nothing, shaded dvr the samples that add colour (not those of empty space).
         if (mode == RenderMode::Iso) {
           EXPECT_GT(one_stats.shadings, 0u) << view.name;
           EXPECT_LE(one_stats.shadings, one_stats.rays) << view.name;
+        } else if (s.shade) {
+          EXPECT_GT(one_stats.shadings, one_stats.rays) << view.name;
+          EXPECT_LT(one_stats.shadings, one_stats.samples) << view.name;
         } else {
           EXPECT_EQ(one_stats.shadings, 0u) << view.name;
         }

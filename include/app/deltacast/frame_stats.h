@@ -33,7 +33,7 @@ struct RankFrameRecord {
   std::uint64_t rays = 0;            // rays with samples to visit in the rank's block
   std::uint64_t rays_cast = 0;       // rays traced (fewer than the pixels with adaptive sampling)
   std::uint64_t samples = 0;
-  std::uint64_t shadings = 0;          // surface shadings (iso)
+  std::uint64_t shadings = 0;          // shadings (iso crossings, shaded dvr samples)
   std::uint64_t interpolated_px = 0;   // pixels adaptive sampling interpolated
   std::uint64_t packed_px = 0;         // local-image pixels packed for the redistribution
   std::uint64_t unpacked_px = 0;       // fragment pixels received in the redistribution

@@ -17,7 +17,7 @@ namespace deltacast {
 struct RenderCounts {
   std::uint64_t rays_cast = 0;        // rays traced (each set up and clipped to the block)
   std::uint64_t samples = 0;          // samples taken (trilinear reads and their classification)
-  std::uint64_t shadings = 0;         // surface shadings (iso crossings blended)
+  std::uint64_t shadings = 0;         // shadings (iso crossings blended, shaded dvr samples lit)
   std::uint64_t interpolated_px = 0;  // pixels filled by adaptive sampling's interpolation
   std::uint64_t packed_px = 0;        // local-image pixels packed for other ranks' regions
 };
@@ -34,7 +34,7 @@ struct NodeCosts {
   double frame_s = 0.0;         // per render phase: what a frame costs a node whatever it draws
   double ray_s = 0.0;           // per ray traced: camera ray, box and depth clipping, run search
   double sample_s = 0.0;        // per sample: position, cell, 8-voxel trilinear read, classify
-  double shading_s = 0.0;       // per shading: crossing refinement, gradient, Phong with specular
+  double shading_s = 0.0;       // per shading: (iso: crossing refinement,) gradient, Blinn-Phong
   double interpolated_s = 0.0;  // per interpolated pixel: barycentric weights, 4 channels
   double over_s = 0.0;          // per composited pixel: one over() of premultiplied RGBA
   double pack_s = 0.0;          // per pixel packed into a message (either phase)

@@ -8,6 +8,12 @@
 // surface crossing between samples k-1 and k belongs to the owner of sample k; the block reads
 // sample k-1 through its ghost voxels.
 //
+// Shaded dvr (RenderSettings::shade) lights each sample's premultiplied transfer-function colour
+// with a headlight (src/render/shading.h): the gradient is the central difference of the
+// interpolated field one voxel either side of the sample's global position, read through the
+// ghost voxels, so every block lights a sample alike. Only colour changes, never opacity: the
+// octree's transparent skips, the screen mask and adaptive termination are the same shaded or not.
+//
 // Accelerations, each named and switchable (RenderSettings):
 // - octree: samples inside min/max octree nodes that cannot contribute are jumped over (k moves
 //   forward on the same global grid), and pixels whose ray meets no node that can contribute
@@ -67,8 +73,11 @@ struct RenderSettings {
   IsoSettings iso;
   TransferFunction tf = default_transfer_function();
   float opacity_unit = 0.0f;  // world units; 0 means the volume's largest extent / 128
-  bool octree = true;         // min/max octree skipping (exact)
-  bool adaptive = false;      // adaptive image-space sampling (approximate)
+  // dvr: light each sample's transfer-function colour with the headlight before compositing
+  // (Blinn-Phong with iso's ambient, diffuse, specular and shininess; opacity unchanged).
+  bool shade = false;
+  bool octree = true;     // min/max octree skipping (exact)
+  bool adaptive = false;  // adaptive image-space sampling (approximate)
   // Largest difference of a premultiplied channel between a leaf triangle's corners.
   float adaptive_tolerance = 0.05f;
   int adaptive_lattice_px = 8;  // coarse lattice spacing, a power of two in [1, 64]
@@ -84,8 +93,9 @@ struct RenderStats {
   // those the octree's screen mask shows to be empty.
   std::uint64_t rays_cast = 0;
   std::uint64_t pixels = 0;  // pixels of the local image
-  // Surface shadings (iso: one per crossing blended, each a refinement, a gradient and a Phong
-  // evaluation); dvr takes its colours from the transfer function and shades nothing.
+  // Shadings, each a gradient (six trilinear reads) and a Blinn-Phong evaluation: iso, one per
+  // crossing blended (with a refinement before it); shaded dvr, one per sample with nonzero
+  // opacity accumulated. Unshaded dvr takes its colours from the transfer function alone.
   std::uint64_t shadings = 0;
   // Pixels of the local image that adaptive sampling filled by interpolation (not cast).
   std::uint64_t interpolated_px = 0;
