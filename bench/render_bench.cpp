@@ -1,6 +1,6 @@
 // Micro-benchmarks of the renderer's hot loops (Google Benchmark), and with --table a table of
-// frame times for the built-in Gaussian field at several sizes, both modes, each acceleration off
-// and on, 1 and 2 threads.
+// frame times for the built-in Gaussian field at several sizes, iso, dvr and shaded dvr, each
+// acceleration off and on, 1 and 2 threads.
 //
 //   render_bench [benchmark flags]                          the micro-benchmarks
 //   render_bench --table [--sizes 64,128,192,256] [--frames N] [--image PX] [--threads 1,2]
@@ -13,7 +13,8 @@
 // a run: the best of N
 // frames, and their mean; cpu_ms is the best frame's process CPU time (all threads), the measure
 // to compare on a loaded machine. Samples per second counts samples taken (volume reads of owned
-// positions) per second of that best frame. The image column is a digest of the frame's pixels,
+// positions) per second of that best frame; shadings counts the samples lit (dvr-shaded: dvr with
+// --shade on) or the crossings shaded (iso). The image column is a digest of the frame's pixels,
 // for checking that a change to the caster leaves images bit-identical.
 #include <benchmark/benchmark.h>
 
@@ -253,9 +254,9 @@ int run_table(int argc, char** argv) {
   std::printf(
       "# default view, perspective fovy 30, %dx%d, step %.2f voxel; best and mean of %d frames\n",
       px, px, static_cast<double>(step), frames);
-  std::printf("%5s %10s %-17s %3s %9s %9s %9s %12s %10s %9s %8s %8s %8s\n", "size", "mode", "accel",
-              "thr", "best_ms", "mean_ms", "cpu_ms", "samples", "Msamp/s", "ns/samp", "rays%",
-              "image", "setup_ms");
+  std::printf("%5s %10s %-17s %3s %9s %9s %9s %12s %10s %9s %8s %10s %8s %8s\n", "size", "mode",
+              "accel", "thr", "best_ms", "mean_ms", "cpu_ms", "samples", "Msamp/s", "ns/samp",
+              "rays%", "shadings", "image", "setup_ms");
   for (int n : sizes) {
     const Scene& s = scene(n);
     std::printf("# %d^3: octree built in %.1f ms (%d levels)\n", n, s.octree_build_ms,
@@ -295,12 +296,13 @@ int run_table(int argc, char** argv) {
             total += ms;
           }
           const double samples = static_cast<double>(stats.samples);
-          std::printf("%5d %10s %-17s %3d %9.2f %9.2f %9.2f %12.0f %10.1f %9.2f %8.1f %08x %8.2f\n",
-                      n, mode_name, acc.name, threads, best, total / frames, best_cpu, samples,
-                      samples / (best * 1e3), best * 1e6 * threads / std::max(samples, 1.0),
-                      100.0 * static_cast<double>(stats.rays_cast) /
-                          static_cast<double>(std::max<std::uint64_t>(stats.pixels, 1)),
-                      digest, setup_ms);
+          std::printf(
+              "%5d %10s %-17s %3d %9.2f %9.2f %9.2f %12.0f %10.1f %9.2f %8.1f %10llu %08x %8.2f\n",
+              n, mode_name, acc.name, threads, best, total / frames, best_cpu, samples,
+              samples / (best * 1e3), best * 1e6 * threads / std::max(samples, 1.0),
+              100.0 * static_cast<double>(stats.rays_cast) /
+                  static_cast<double>(std::max<std::uint64_t>(stats.pixels, 1)),
+              static_cast<unsigned long long>(stats.shadings), digest, setup_ms);
           std::fflush(stdout);
         }
       }

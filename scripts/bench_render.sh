@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Render speed table: ms per frame and samples per second of the block ray caster for the built-in
-# Gaussian field at 64^3 .. 256^3, 256^2 image, default perspective view, step 0.5 voxel, iso and
-# dvr, each acceleration off and on, 1 and 2 threads. One rank (the whole volume as one block).
+# Gaussian field at 64^3 .. 256^3, 256^2 image, default perspective view, step 0.5 voxel, iso,
+# dvr and shaded dvr, each acceleration off and on, 1 and 2 threads. One rank (the whole volume as one block).
 #
 #   scripts/bench_render.sh [BUILD_DIR] [render_bench --table options...]
 #   e.g. scripts/bench_render.sh build --sizes 128,192 --frames 10
