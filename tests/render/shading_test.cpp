@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <random>
 
+#include "block_caster.h"
 #include "deltacast/gaussian_field.h"
 #include "deltacast/min_max_octree.h"
 #include "deltacast/ray_caster.h"
@@ -78,6 +80,51 @@ void expect_lit(const Image& img, const glm::vec3& expected, const char* what) {
     EXPECT_NEAR(p.b / p.a, expected.b, 1e-4f) << what;
   }
   EXPECT_GE(2 * hit, static_cast<int>(img.pixels().size())) << what;
+}
+
+// The gradient is the trilinear interpolation of the cell corners' central differences (indices
+// clamped to the volume), by the interpolation's own operations whichever path computes it; inside
+// the volume that is the central difference of the interpolated field one voxel either side.
+TEST(ShadedDvr, GradientIsTheInterpolatedCornerDifferences) {
+  const GridInfo grid = unit_cube_grid({13, 11, 9});
+  const Box3i all{glm::ivec3(0), grid.dims};
+  const VoxelBlock v(grid, all, sample_field(default_gaussian_field(), grid, all));
+  const detail::CellSampler sampler(v);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  int inside = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const glm::vec3 u = glm::vec3(unit(rng), unit(rng), unit(rng)) * glm::vec3(grid.dims - 1);
+    const detail::CellSampler::Cell c = sampler.locate(u.x, u.y, u.z);
+    const glm::vec3 g = sampler.central_differences(c);
+    const auto at = [&](int x, int y, int z) {
+      return v.voxel(glm::clamp(glm::ivec3(x, y, z), glm::ivec3(0), grid.dims - 1));
+    };
+    const auto lerp = [&](const float* d) {
+      const float c00 = d[0] + c.fx * (d[1] - d[0]), c10 = d[2] + c.fx * (d[3] - d[2]);
+      const float c01 = d[4] + c.fx * (d[5] - d[4]), c11 = d[6] + c.fx * (d[7] - d[6]);
+      const float c0 = c00 + c.fy * (c10 - c00), c1 = c01 + c.fy * (c11 - c01);
+      return c0 + c.fz * (c1 - c0);
+    };
+    float dx[8], dy[8], dz[8];
+    for (int i = 0; i < 8; ++i) {
+      const int x = c.x + (i & 1), y = c.y + ((i >> 1) & 1), z = c.z + (i >> 2);
+      dx[i] = at(x + 1, y, z) - at(x - 1, y, z);
+      dy[i] = at(x, y + 1, z) - at(x, y - 1, z);
+      dz[i] = at(x, y, z + 1) - at(x, y, z - 1);
+    }
+    ASSERT_EQ(g, glm::vec3(lerp(dx), lerp(dy), lerp(dz))) << u.x << "," << u.y << "," << u.z;
+    if (glm::all(glm::greaterThanEqual(glm::ivec3(c.x, c.y, c.z), glm::ivec3(1))) &&
+        glm::all(glm::lessThanEqual(glm::ivec3(c.x, c.y, c.z) + 3, grid.dims))) {
+      ++inside;
+      const glm::vec3 field(
+          v.sample_index(u + glm::vec3(1, 0, 0)) - v.sample_index(u - glm::vec3(1, 0, 0)),
+          v.sample_index(u + glm::vec3(0, 1, 0)) - v.sample_index(u - glm::vec3(0, 1, 0)),
+          v.sample_index(u + glm::vec3(0, 0, 1)) - v.sample_index(u - glm::vec3(0, 0, 1)));
+      EXPECT_LT(glm::length(g - field), 1e-5f) << u.x << "," << u.y << "," << u.z;
+    }
+  }
+  EXPECT_GT(inside, 1000);
 }
 
 TEST(ShadedDvr, PlanarRampGetsTheDiffuseAndSpecularTermsOfItsGradient) {
