@@ -433,6 +433,14 @@ class BlockCaster {
 #endif
 #if DELTACAST_WIDE_LANES
   // cast_dvr_lanes with eight samples per register; the same requirements, room for 8 more.
+  // Shaded dvr: dvr_light for eight samples at once, lane j of the cells and fractions (as
+  // CellSampler::locate4 gives them, axis by axis) giving colour[j] and specular[j]; the same
+  // operations per lane as dvr_light, so the same bits. specular is computed only for the lanes
+  // set in `lanes`.
+  __attribute__((target("avx2"))) void dvr_light8(const RaySetup& r, __m256i nx, __m256i ny,
+                                                  __m256i nz, __m256 fx, __m256 fy, __m256 fz,
+                                                  unsigned lanes, float* colour,
+                                                  float* specular) const;
   __attribute__((target("avx2"))) Rgba cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo,
                                                        std::int64_t k_hi, RenderStats& stats) const;
 #endif

@@ -690,6 +690,103 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
 }
 
 #if DELTACAST_WIDE_LANES
+namespace {
+
+#define DELTACAST_AVX2 __attribute__((target("avx2"), always_inline)) inline
+
+// Local indices of cell - 1 .. cell + 2 along one axis, clamped to [0, last] in global terms.
+DELTACAST_AVX2 void clamped_around(__m256i cell, int lo, int last, __m256i* out) {
+  const __m256i top = _mm256_set1_epi32(last), base = _mm256_set1_epi32(lo);
+  for (int i = 0; i < 4; ++i) {
+    const __m256i n = _mm256_add_epi32(cell, _mm256_set1_epi32(i - 1));
+    out[i] =
+        _mm256_sub_epi32(_mm256_min_epi32(_mm256_max_epi32(n, _mm256_setzero_si256()), top), base);
+  }
+}
+
+DELTACAST_AVX2 __m256 gather_voxels(const float* base, __m256i x, __m256i y, __m256i z,
+                                    __m256i size_x, __m256i size_y) {
+  const __m256i at = _mm256_add_epi32(
+      x, _mm256_mullo_epi32(_mm256_add_epi32(y, _mm256_mullo_epi32(z, size_y)), size_x));
+  return _mm256_i32gather_ps(base, at, 4);
+}
+
+DELTACAST_AVX2 __m256 lerp8(__m256 t, __m256 p, __m256 q) {
+  return _mm256_add_ps(p, _mm256_mul_ps(t, _mm256_sub_ps(q, p)));
+}
+
+// CellSampler::read's interpolation of eight corner values g[n], corner n = (n & 1, (n >> 1) & 1,
+// n >> 2).
+DELTACAST_AVX2 __m256 trilinear8(const __m256* g, __m256 fx, __m256 fy, __m256 fz) {
+  const __m256 c00 = lerp8(fx, g[0], g[1]), c10 = lerp8(fx, g[2], g[3]);
+  const __m256 c01 = lerp8(fx, g[4], g[5]), c11 = lerp8(fx, g[6], g[7]);
+  return lerp8(fz, lerp8(fy, c00, c10), lerp8(fy, c01, c11));
+}
+
+#undef DELTACAST_AVX2
+
+}  // namespace
+
+// Per lane: the cell's neighbours from cell - 1 to cell + 2 clamped to the volume, as
+// CellSampler::central_differences takes them, their 32 voxels gathered; the corners' differences,
+// interpolated x, then y, then z; then dvr_light_terms' operations.
+__attribute__((target("avx2"))) void BlockCaster::dvr_light8(const RaySetup& r, __m256i nx,
+                                                             __m256i ny, __m256i nz, __m256 fx,
+                                                             __m256 fy, __m256 fz, unsigned lanes,
+                                                             float* colour, float* specular) const {
+  const CellSampler::Layout v = sampler_.layout();
+  const glm::ivec3 dims = voxels_.grid().dims;
+  __m256i xs[4], ys[4], zs[4];  // index 1 is the cell's own corner, 2 the one above it
+  clamped_around(nx, v.lo.x, dims.x - 1, xs);
+  clamped_around(ny, v.lo.y, dims.y - 1, ys);
+  clamped_around(nz, v.lo.z, dims.z - 1, zs);
+  const __m256i size_x = _mm256_set1_epi32(v.size.x), size_y = _mm256_set1_epi32(v.size.y);
+  // The 4 x 4 x 4 neighbourhood less its edges and corners: what the differences read.
+  __m256 at[4][4][4];
+  for (int k = 0; k < 4; ++k) {
+    for (int j = 0; j < 4; ++j) {
+      for (int i = 0; i < 4; ++i) {
+        const int outside = (i == 0 || i == 3) + (j == 0 || j == 3) + (k == 0 || k == 3);
+        if (outside <= 1) at[k][j][i] = gather_voxels(v.base, xs[i], ys[j], zs[k], size_x, size_y);
+      }
+    }
+  }
+  __m256 dx[8], dy[8], dz[8];
+  for (int n = 0; n < 8; ++n) {
+    const int a = 1 + (n & 1), b = 1 + ((n >> 1) & 1), d = 1 + (n >> 2);
+    dx[n] = _mm256_sub_ps(at[d][b][a + 1], at[d][b][a - 1]);
+    dy[n] = _mm256_sub_ps(at[d][b + 1][a], at[d][b - 1][a]);
+    dz[n] = _mm256_sub_ps(at[d + 1][b][a], at[d - 1][b][a]);
+  }
+  const __m256 gx = _mm256_mul_ps(trilinear8(dx, fx, fy, fz), _mm256_set1_ps(half_inv_spacing_.x));
+  const __m256 gy = _mm256_mul_ps(trilinear8(dy, fx, fy, fz), _mm256_set1_ps(half_inv_spacing_.y));
+  const __m256 gz = _mm256_mul_ps(trilinear8(dz, fx, fy, fz), _mm256_set1_ps(half_inv_spacing_.z));
+  const __m256 len2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(gx, gx), _mm256_mul_ps(gy, gy)),
+                                    _mm256_mul_ps(gz, gz));
+  const __m256 along = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(gx, _mm256_set1_ps(r.dir.x)),
+                                                   _mm256_mul_ps(gy, _mm256_set1_ps(r.dir.y))),
+                                     _mm256_mul_ps(gz, _mm256_set1_ps(r.dir.z)));
+  const __m256 magnitude = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), along);
+  // std::min(x, 1) is x unless 1 < x, as here; x is never NaN (|g.l| <= |g|).
+  const __m256 facing =
+      _mm256_min_ps(_mm256_div_ps(magnitude, _mm256_sqrt_ps(len2)), _mm256_set1_ps(1.0f));
+  const IsoSettings& w = settings_.iso;
+  const __m256 lit =
+      _mm256_add_ps(_mm256_set1_ps(w.ambient), _mm256_mul_ps(_mm256_set1_ps(w.diffuse), facing));
+  // A direction only where 0 < len2 < infinity (dvr_light_terms).
+  const __m256 directed = _mm256_and_ps(
+      _mm256_cmp_ps(len2, _mm256_setzero_ps(), _CMP_GT_OQ),
+      _mm256_cmp_ps(len2, _mm256_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ));
+  _mm256_store_ps(colour, _mm256_blendv_ps(_mm256_set1_ps(w.ambient + w.diffuse), lit, directed));
+  alignas(32) float d[8];
+  _mm256_store_ps(d, facing);
+  const unsigned shown = lanes & static_cast<unsigned>(_mm256_movemask_ps(directed));
+  for (int j = 0; j < 8; ++j) {
+    const bool shine = ((shown >> j) & 1u) != 0 && !(d[j] < specular_floor_);
+    specular[j] = shine ? w.specular * std::pow(d[j], w.shininess) : 0.0f;
+  }
+}
+
 // cast_dvr_lanes with sample k + j in lane j of eight: the same operations per lane in the same
 // order (no fused multiply-add: this function is compiled for AVX2 alone), the corner values and
 // the flags fetched by gathers. Only used with skipping on (the flags come from brick_skip_).
@@ -798,7 +895,26 @@ __attribute__((target("avx2"))) Rgba BlockCaster::cast_dvr_lanes8(const RaySetup
       alignas(32) std::int32_t e[8];
       _mm256_store_ps(f, _mm256_sub_ps(x, _mm256_cvtepi32_ps(xi)));
       _mm256_store_si256(reinterpret_cast<__m256i*>(e), xi);
-      const int j = accumulate_batch(r, k, e, f, m, clear, art, &acc, &done, stats);
+      int j = 0;
+      if (shade_) {
+        alignas(32) float colour[8], specular[8];
+        // The lanes to light: those accumulated whose sample has some opacity (alpha as
+        // accumulate_leading interpolates it); often none, at the edges of what may contribute.
+        unsigned lanes = 0;
+        for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
+          const int b = __builtin_ctz(todo);
+          const float* p = table_.data() + 4 * static_cast<std::ptrdiff_t>(e[b]);
+          if (p[3] + f[b] * (p[7] - p[3]) > 0.0f) lanes |= 1u << b;
+        }
+        if (lanes != 0) dvr_light8(r, nx, ny, nz, fx, fy, fz, lanes, colour, specular);
+        j = accumulate_leading(table_, e, f, m, clear, art, &acc, &done, [&](int b, __m128 s) {
+          if (!(alpha_of(s) > 0.0f)) return s;
+          ++stats.shadings;
+          return lit_sample(s, LightTerms{colour[b], specular[b]});
+        });
+      } else {
+        j = accumulate_batch(r, k, e, f, m, clear, art, &acc, &done, stats);
+      }
       taken += static_cast<std::uint64_t>(j);
       k += j;
     }
