@@ -723,6 +723,27 @@ DELTACAST_AVX2 __m256 trilinear8(const __m256* g, __m256 fx, __m256 fy, __m256 f
   return lerp8(fz, lerp8(fy, c00, c10), lerp8(fy, c01, c11));
 }
 
+// 64-bit lanes 0 2 1 3 of v: the order _mm256_shuffle_ps of two pair gathers leaves undone.
+DELTACAST_AVX2 __m256 lanes_in_order(__m256 v) {
+  return _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(v), _MM_SHUFFLE(3, 1, 2, 0)));
+}
+
+// Voxels (x, x + 1) of eight rows: the local index of x per lane in `at`. Returns the x voxels in
+// `first` and the x + 1 ones in `second`, lane by lane.
+DELTACAST_AVX2 void gather_pairs(const float* base, __m256i at, __m256* first, __m256* second) {
+  // The masked form, every lane on: the plain one starts from an undefined register, which GCC
+  // reports as maybe uninitialized.
+  const double* pairs = reinterpret_cast<const double*>(base);
+  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi32(-1)), none = _mm256_setzero_pd();
+  const __m256 lo =
+      _mm256_castpd_ps(_mm256_mask_i32gather_pd(none, pairs, _mm256_castsi256_si128(at), all, 4));
+  const __m256 hi = _mm256_castpd_ps(
+      _mm256_mask_i32gather_pd(none, pairs, _mm256_extracti128_si256(at, 1), all, 4));
+  // Lanes 0 1 4 5 | 2 3 6 7 after the shuffles.
+  *first = lanes_in_order(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0)));
+  *second = lanes_in_order(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1)));
+}
+
 #undef DELTACAST_AVX2
 
 }  // namespace
@@ -741,13 +762,30 @@ __attribute__((target("avx2"))) void BlockCaster::dvr_light8(const RaySetup& r, 
   clamped_around(ny, v.lo.y, dims.y - 1, ys);
   clamped_around(nz, v.lo.z, dims.z - 1, zs);
   const __m256i size_x = _mm256_set1_epi32(v.size.x), size_y = _mm256_set1_epi32(v.size.y);
-  // The 4 x 4 x 4 neighbourhood less its edges and corners: what the differences read.
+  // The 4 x 4 x 4 neighbourhood less its edges and corners: what the differences read. Where
+  // no lane's x neighbours are clamped (cell - 1 >= 0, cell + 2 < dims), they are adjacent and go
+  // in pairs: half the elements to gather.
   __m256 at[4][4][4];
+  const bool unclamped_x = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_or_si256(
+                               _mm256_cmpgt_epi32(_mm256_set1_epi32(1), nx),
+                               _mm256_cmpgt_epi32(nx, _mm256_set1_epi32(dims.x - 3))))) == 0;
   for (int k = 0; k < 4; ++k) {
     for (int j = 0; j < 4; ++j) {
-      for (int i = 0; i < 4; ++i) {
-        const int outside = (i == 0 || i == 3) + (j == 0 || j == 3) + (k == 0 || k == 3);
-        if (outside <= 1) at[k][j][i] = gather_voxels(v.base, xs[i], ys[j], zs[k], size_x, size_y);
+      const bool inner = (j == 1 || j == 2) && (k == 1 || k == 2);
+      if (!inner && !((j == 1 || j == 2) || (k == 1 || k == 2))) continue;  // an edge row
+      if (unclamped_x) {
+        const __m256i row =
+            _mm256_mullo_epi32(_mm256_add_epi32(ys[j], _mm256_mullo_epi32(zs[k], size_y)), size_x);
+        if (inner) {
+          gather_pairs(v.base, _mm256_add_epi32(xs[0], row), &at[k][j][0], &at[k][j][1]);
+          gather_pairs(v.base, _mm256_add_epi32(xs[2], row), &at[k][j][2], &at[k][j][3]);
+        } else {
+          gather_pairs(v.base, _mm256_add_epi32(xs[1], row), &at[k][j][1], &at[k][j][2]);
+        }
+        continue;
+      }
+      for (int i = inner ? 0 : 1; i < (inner ? 4 : 3); ++i) {
+        at[k][j][i] = gather_voxels(v.base, xs[i], ys[j], zs[k], size_x, size_y);
       }
     }
   }
