@@ -402,13 +402,16 @@ namespace {
 // Front-to-back accumulation of premultiplied RGBA: acc += (1 - acc.a) * s, per channel in float,
 // the same operations whether done four channels at once or one by one.
 #if defined(__SSE2__)
-// A premultiplied sample in a register lit by the headlight's terms (light_premultiplied, in
-// scalar code, so that every path lights a sample with the same operations).
+// A premultiplied sample in a register lit by the headlight's terms: light_premultiplied's
+// operations on the colour lanes (rgb * colour + alpha * specular, then the smaller of that and
+// alpha), alpha kept.
 inline __m128 lit_sample(__m128 s, const detail::LightTerms& t) {
-  alignas(16) float v[4];
-  _mm_store_ps(v, s);
-  const glm::vec4 lit = detail::light_premultiplied({v[0], v[1], v[2], v[3]}, t);
-  return _mm_setr_ps(lit.r, lit.g, lit.b, lit.a);
+  const __m128 alpha = _mm_shuffle_ps(s, s, 0xff);
+  const __m128 rgb = _mm_min_ps(
+      _mm_add_ps(_mm_mul_ps(s, _mm_set1_ps(t.colour)), _mm_mul_ps(alpha, _mm_set1_ps(t.specular))),
+      alpha);
+  const __m128 colour_lanes = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
+  return _mm_or_ps(_mm_and_ps(colour_lanes, rgb), _mm_andnot_ps(colour_lanes, s));
 }
 
 inline float alpha_of(__m128 s) {
