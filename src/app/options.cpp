@@ -281,8 +281,8 @@ ParseResult parse_options(int argc, const char* const* argv) {
   std::string octree = "on", adaptive = "off";
   std::string shade = "off";
   app.add_option("--shade", shade,
-                 "dvr: light the samples with the headlight (Blinn-Phong, the gradient's "
-                 "--ambient, --diffuse, --specular, --shininess): on | off")
+                 "dvr: light each sample by a headlight, its normal from the data's gradient "
+                 "(Blinn-Phong with --ambient, --diffuse, --specular, --shininess): on | off")
       ->capture_default_str();
   app.add_option("--octree", octree, "min/max octree empty-space skipping: on | off (exact)")
       ->capture_default_str();

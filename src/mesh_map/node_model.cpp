@@ -37,7 +37,9 @@ constexpr double kRayCycles = 500.0;
 // 7 lerps (14 flops), the octree flag and the isovalue compare: ~120 cycles.
 constexpr double kSampleCycles = 120.0;
 // A shading: one more trilinear read and regula falsi, a central-difference gradient (six more
-// reads), normalization, and Phong (the specular power through log and exp): ~1200 cycles.
+// reads), normalization, and Phong (the specular power through log and exp): ~1200 cycles. A
+// shaded dvr sample (no refinement; its gradient from the cell corners' differences, 32 reads) is
+// charged the same.
 constexpr double kShadingCycles = 1200.0;
 // An interpolated pixel: three integer cross products and 12 multiply-adds: ~40 cycles.
 constexpr double kInterpolatedCycles = 40.0;
