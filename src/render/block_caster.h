@@ -432,7 +432,6 @@ class BlockCaster {
                        RenderStats& stats) const;
 #endif
 #if DELTACAST_WIDE_LANES
-  // cast_dvr_lanes with eight samples per register; the same requirements, room for 8 more.
   // Shaded dvr: dvr_light for eight samples at once, lane j of the cells and fractions (as
   // CellSampler::locate4 gives them, axis by axis) giving colour[j] and specular[j]; the same
   // operations per lane as dvr_light, so the same bits. specular is computed only for the lanes
@@ -441,6 +440,7 @@ class BlockCaster {
                                                   __m256i nz, __m256 fx, __m256 fy, __m256 fz,
                                                   unsigned lanes, float* colour,
                                                   float* specular) const;
+  // cast_dvr_lanes with eight samples per register; the same requirements, room for 8 more.
   __attribute__((target("avx2"))) Rgba cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo,
                                                        std::int64_t k_hi, RenderStats& stats) const;
 #endif
@@ -453,9 +453,9 @@ class BlockCaster {
   std::int64_t skip_end(const RaySetup& r, std::int64_t k, std::int64_t k_end,
                         std::uint8_t flag) const;
   Rgba cast_dvr(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi, RenderStats& stats) const;
-  // Shaded dvr: the headlight's terms for sample k, from the gradient of the interpolated field
-  // at its position by central differences one voxel apart (the same global reads in every block,
-  // within the ghost voxels), in world units.
+  // Shaded dvr: the headlight's terms for sample k (dvr_light_terms), from the gradient at its
+  // position (CellSampler::central_differences: the same global reads in every block, within the
+  // ghost voxels) in world units.
   LightTerms dvr_light(const RaySetup& r, std::int64_t k) const;
   Rgba cast_iso(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi, RenderStats& stats) const;
   glm::vec3 refine(const RaySetup& r, std::int64_t k, float a, float b) const;

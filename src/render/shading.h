@@ -23,7 +23,7 @@ struct LightTerms {
 };
 
 // |n.l| for a gradient, with the light direction `light` (unit length). A gradient of zero (or too
-// large to normalize) has no direction: nullopt-like -1 then, which the callers treat on their own.
+// large to normalize) has no direction: -1 then, which the callers treat on their own.
 inline float facing_light(const glm::vec3& gradient, const glm::vec3& light) {
   const float len = glm::length(gradient);
   if (!(len > 0.0f) || !std::isfinite(len)) return -1.0f;
@@ -51,8 +51,8 @@ inline float specular_floor(float shininess) {
   return std::exp2(-24.0f / shininess);
 }
 
-// The terms for a dvr sample: a zero gradient (homogeneous material, no surface to face anything)
-// gets ambient + diffuse and no highlight, as if it faced the light without a surface to shine.
+// The terms for a dvr sample: a zero gradient (homogeneous material, no surface to face anything;
+// also one whose square underflows or overflows) gets ambient + diffuse and no highlight.
 inline LightTerms dvr_light_terms(const glm::vec3& gradient, const glm::vec3& ray_dir,
                                   const IsoSettings& w, float floor) {
   // |n.l| = |g.l| / |g|, with one division (the light has unit length).
