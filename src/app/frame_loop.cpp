@@ -277,7 +277,7 @@ void FramePipeline::swap_and_gather(const Camera& camera, const LocalImage& loca
     const PhaseClock clock(comm_);
     const double start = comm_.now();
     swapped = swap_composite(comm_, local, regions_.screen(), ranks, options_.composite,
-                             options_.wire_format, &ss);
+                             options_.wire_format, &ss, encoding());
     for (const SwapRound& round : ss.rounds) result.round_bytes_to.push_back(round.bytes_to);
     if (options_.emulate_network) hold_for_network(result.round_bytes_to, start);
     rec.phase[static_cast<int>(Phase::Redistribute)] = clock.elapsed();
@@ -285,6 +285,7 @@ void FramePipeline::swap_and_gather(const Camera& camera, const LocalImage& loca
   rec.bytes_sent = ss.bytes_sent;
   rec.messages_sent = ss.messages_sent;
   rec.pixels_sent = ss.pixels_sent;
+  rec.active_px_sent = ss.active_px_sent;
   rec.fragments_sent = ss.messages_sent;
   rec.packed_px = ss.pixels_sent;
   rec.unpacked_px = ss.pixels_received;
@@ -370,8 +371,8 @@ FrameResult FramePipeline::render(const Camera& camera) {
   {
     const PhaseClock clock(comm_);
     const double start = comm_.now();
-    fragments =
-        redistribute(comm_, local, regions_, owner_, options_.exchange, &xs, options_.wire_format);
+    fragments = redistribute(comm_, local, regions_, owner_, options_.exchange, &xs,
+                             options_.wire_format, encoding());
     if (options_.emulate_network) {
       std::vector<std::uint64_t> row = xs.bytes_to;
       row.resize(static_cast<std::size_t>(comm_.size()), 0);
@@ -382,6 +383,7 @@ FrameResult FramePipeline::render(const Camera& camera) {
   rec.bytes_sent = xs.bytes_sent;
   rec.messages_sent = xs.messages_sent;
   rec.pixels_sent = xs.pixels_sent;
+  rec.active_px_sent = xs.active_px_sent;
   rec.fragments_sent = xs.fragments_sent;
   DELTACAST_CHECK_EQ(xs.pixels_sent, rec.packed_px);
   rec.unpacked_px = xs.pixels_received;

@@ -105,6 +105,7 @@ FrameReport reduce_frame(int frame, const std::vector<RankFrameRecord>& records,
     f.bytes_sent += rec.bytes_sent;
     f.messages_sent += rec.messages_sent;
     f.pixels_sent += rec.pixels_sent;
+    f.active_px_sent += rec.active_px_sent;
     f.fragments_sent += rec.fragments_sent;
     f.bytes_kept_local += rec.bytes_kept_local;
     f.local_image_px += rec.local_image_px;

@@ -321,6 +321,12 @@ ParseResult parse_options(int argc, const char* const* argv) {
                  "in front of them) | radix-k[:K1,K2,...] (rounds of groups of K ranks, factors "
                  "multiplying to the rank count; without them chosen as IceT does, 8 where it can)")
       ->capture_default_str();
+  std::string sparse = "off";
+  app.add_option("--sparse", sparse,
+                 "active-pixel encoding of the fragments and swap messages: on (only the pixels "
+                 "that are not empty on the wire, with the runs of empty and active ones, as "
+                 "IceT's) | off (every pixel of each rectangle)")
+      ->capture_default_str();
   std::string wire = "float32";
   app.add_option("--wire", wire,
                  "pixel format of the redistribution and the gather: float32 (16 B/px, lossless) | "
@@ -399,8 +405,8 @@ ParseResult parse_options(int argc, const char* const* argv) {
         "--art", "--octree", "--adaptive", "--adaptive-tolerance", "--adaptive-lattice",
         "--threads"}},
       {"Compositing",
-       {"--blocks", "--composite", "--region", "--assign", "--seed", "--exchange", "--wire",
-        "--redistribution-only"}},
+       {"--blocks", "--composite", "--sparse", "--region", "--assign", "--seed", "--exchange",
+        "--wire", "--redistribution-only"}},
       {"Network and timing",
        {"--mesh", "--topology", "--link-mbps", "--node-channel-mbps", "--hop-latency-us",
         "--message-overhead-us", "--receive-overhead-us", "--network-time", "--emulate-network",
@@ -497,6 +503,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
   o.render.octree = on_off(octree, "--octree");
   o.render.adaptive = on_off(adaptive, "--adaptive");
   o.render.shade = on_off(shade, "--shade");
+  o.sparse = on_off(sparse, "--sparse");
   require(o.render.adaptive_tolerance >= 0.0f && std::isfinite(o.render.adaptive_tolerance),
           "--adaptive-tolerance", str(o.render.adaptive_tolerance), "give a tolerance >= 0");
   {

@@ -62,6 +62,7 @@ void print_run_header(std::ostream& out, const Options& o, const BlockGrid& bloc
     out << "  " << to_string(resolved_composite(o.composite, ranks))
         << " compositing: " << swap_round_count(o.composite, ranks) << " round(s)";
   }
+  if (o.sparse) out << ", sparse fragments (active pixels only)";
   out << "; virtual " << to_string(mesh) << ", c = " << o.machine.link_bytes_per_s / 1e6
       << " MB/s; emulated network time: " << network_source_description(source) << "; compute: "
       << (o.node.measured ? std::string("host thread CPU") : "node model " + o.node.name) << "\n";
@@ -184,6 +185,7 @@ std::string report_json(const Options& o, const std::vector<FrameReport>& frames
   j["assignment"] = std::string(to_string(o.assignment));
   j["exchange"] = std::string(to_string(o.exchange));
   j["composite"] = to_string(resolved_composite(o.composite, ranks));
+  j["sparse"] = o.sparse;
   j["mesh"] = to_string(mesh);
   j["machine"] = {{"link_bytes_per_s", o.machine.link_bytes_per_s},
                   {"hop_latency_s", o.machine.hop_latency_s},
@@ -217,6 +219,7 @@ std::string report_json(const Options& o, const std::vector<FrameReport>& frames
     fj["bytes_sent"] = f.bytes_sent;
     fj["messages_sent"] = f.messages_sent;
     fj["pixels_sent"] = f.pixels_sent;
+    fj["active_px_sent"] = f.active_px_sent;
     fj["fragments_sent"] = f.fragments_sent;
     fj["bytes_kept_local"] = f.bytes_kept_local;
     fj["local_image_px"] = f.local_image_px;

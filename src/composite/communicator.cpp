@@ -131,7 +131,11 @@ std::vector<std::vector<std::byte>> Communicator::exchange(std::span<const SendB
   std::vector<std::vector<std::byte>> received = do_exchange(sends, receives);
   DELTACAST_CHECK_EQ(received.size(), receives.size());
   for (std::size_t i = 0; i < receives.size(); ++i) {
-    DELTACAST_CHECK_EQ(received[i].size(), receives[i].bytes);
+    if (receives[i].at_most) {
+      DELTACAST_CHECK_LE(received[i].size(), receives[i].bytes);
+    } else {
+      DELTACAST_CHECK_EQ(received[i].size(), receives[i].bytes);
+    }
   }
   return received;
 }

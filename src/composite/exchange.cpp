@@ -45,8 +45,10 @@ struct Plan {
   std::vector<std::size_t> bytes_from;      // per source rank
 };
 
+// bytes_from is exact for dense fragments and an upper bound for sparse ones.
 Plan plan_receives(const std::vector<PeerRect>& rects, const RegionGrid& grid,
-                   const std::vector<int>& owner, int me, WirePixelFormat format) {
+                   const std::vector<int>& owner, int me, WirePixelFormat format,
+                   FragmentEncoding encoding) {
   Plan plan;
   plan.from.resize(rects.size());
   plan.bytes_from.assign(rects.size(), 0);
@@ -56,7 +58,7 @@ Plan plan_receives(const std::vector<PeerRect>& rects, const RegionGrid& grid,
       if (owner[static_cast<std::size_t>(region)] != me) continue;
       const Rect r = intersect(rects[source].rect, grid.rect(region));
       plan.from[source].push_back(Expected{rects[source].block, region, r});
-      plan.bytes_from[source] += fragment_wire_bytes(r, format);
+      plan.bytes_from[source] += fragment_max_bytes(r, format, encoding);
     }
   }
   return plan;
@@ -82,9 +84,46 @@ void check_received(const std::vector<Fragment>& got, const std::vector<Expected
   }
 }
 
+// Sparse parts have sizes only their senders know, and MPI_Alltoallv needs every size at both
+// ends: first one alltoallv of a uint64 size to every other rank (n - 1 messages of 8 bytes per
+// rank, counted as traffic), then the parts.
+std::vector<std::size_t> exchange_part_sizes(Communicator& comm,
+                                             const std::vector<std::vector<std::byte>>& out) {
+  const std::size_t n = out.size();
+  const auto me = static_cast<std::size_t>(comm.rank());
+  std::vector<std::uint64_t> sizes;
+  std::vector<std::size_t> counts(n, sizeof(std::uint64_t));
+  counts[me] = 0;
+  for (std::size_t dest = 0; dest < n; ++dest) {
+    if (dest != me) sizes.push_back(out[dest].size());
+  }
+  const std::vector<std::byte> got =
+      comm.alltoallv(std::as_bytes(std::span<const std::uint64_t>(sizes)), counts, counts);
+  std::vector<std::size_t> bytes_from(n, 0);
+  std::size_t i = 0;
+  for (std::size_t source = 0; source < n; ++source) {
+    if (source == me) continue;
+    std::uint64_t size = 0;
+    std::memcpy(&size, got.data() + i * sizeof size, sizeof size);
+    bytes_from[source] = static_cast<std::size_t>(size);
+    ++i;
+  }
+  return bytes_from;
+}
+
 std::vector<std::vector<std::byte>> send_alltoallv(Communicator& comm,
                                                    const std::vector<std::vector<std::byte>>& out,
-                                                   const std::vector<std::size_t>& bytes_from) {
+                                                   std::vector<std::size_t> bytes_from,
+                                                   FragmentEncoding encoding) {
+  if (encoding == FragmentEncoding::Sparse) {
+    const std::vector<std::size_t> bounds = bytes_from;
+    bytes_from = exchange_part_sizes(comm, out);
+    for (std::size_t s = 0; s < bounds.size(); ++s) {
+      DELTACAST_CHECK_LE(bytes_from[s], bounds[s]);
+      // Nothing is expected from a rank that has no fragment for this one, and nothing comes.
+      DELTACAST_CHECK((bytes_from[s] == 0) == (bounds[s] == 0));
+    }
+  }
   std::vector<std::size_t> send_counts(out.size());
   std::vector<std::byte> send;
   send.reserve(std::accumulate(out.begin(), out.end(), std::size_t{0},
@@ -106,7 +145,7 @@ std::vector<std::vector<std::byte>> send_alltoallv(Communicator& comm,
 
 std::vector<std::vector<std::byte>> send_point_to_point(
     Communicator& comm, const std::vector<std::vector<std::byte>>& out,
-    const std::vector<std::size_t>& bytes_from) {
+    const std::vector<std::size_t>& bytes_from, FragmentEncoding encoding) {
   std::vector<SendBuffer> sends;
   for (std::size_t dest = 0; dest < out.size(); ++dest) {
     if (!out[dest].empty()) sends.push_back(SendBuffer{static_cast<int>(dest), out[dest]});
@@ -114,7 +153,8 @@ std::vector<std::vector<std::byte>> send_point_to_point(
   std::vector<ReceiveSpec> receives;
   for (std::size_t source = 0; source < bytes_from.size(); ++source) {
     if (bytes_from[source] > 0) {
-      receives.push_back(ReceiveSpec{static_cast<int>(source), bytes_from[source]});
+      receives.push_back(ReceiveSpec{static_cast<int>(source), bytes_from[source],
+                                     encoding == FragmentEncoding::Sparse});
     }
   }
   std::vector<std::vector<std::byte>> got = comm.exchange(sends, receives);
@@ -157,7 +197,7 @@ std::uint64_t pixels_to_send(const Rect& rect, const RegionGrid& grid,
 std::vector<Fragment> redistribute(Communicator& comm, const LocalImage& mine,
                                    const RegionGrid& grid, const std::vector<int>& owner,
                                    ExchangeMethod method, ExchangeStats* stats,
-                                   WirePixelFormat format) {
+                                   WirePixelFormat format, FragmentEncoding encoding) {
   const int me = comm.rank();
   const auto ranks = static_cast<std::size_t>(comm.size());
   DELTACAST_CHECK_EQ(owner.size(), static_cast<std::size_t>(grid.count()));
@@ -169,7 +209,7 @@ std::vector<Fragment> redistribute(Communicator& comm, const LocalImage& mine,
 
   const std::vector<PeerRect> rects = allgather_rects(comm, mine);
   DELTACAST_CHECK(rects[static_cast<std::size_t>(me)].rect == my_rect);
-  const Plan plan = plan_receives(rects, grid, owner, me, format);
+  const Plan plan = plan_receives(rects, grid, owner, me, format, encoding);
 
   ExchangeStats local;
   local.bytes_to.assign(ranks, 0);
@@ -190,7 +230,7 @@ std::vector<Fragment> redistribute(Communicator& comm, const LocalImage& mine,
       local.bytes_kept_local += fragment_wire_bytes(r, format);
     } else {
       append_fragment(out[static_cast<std::size_t>(dest)], mine.block, region, mine.image, r,
-                      format);
+                      format, encoding, &local.active_px_sent);
       local.pixels_sent += static_cast<std::uint64_t>(r.area());
       ++local.fragments_sent;
     }
@@ -198,14 +238,21 @@ std::vector<Fragment> redistribute(Communicator& comm, const LocalImage& mine,
 
   const TrafficCounters before = comm.counters();
   const std::vector<std::vector<std::byte>> parts =
-      method == ExchangeMethod::Alltoallv ? send_alltoallv(comm, out, plan.bytes_from)
-                                          : send_point_to_point(comm, out, plan.bytes_from);
+      method == ExchangeMethod::Alltoallv
+          ? send_alltoallv(comm, out, plan.bytes_from, encoding)
+          : send_point_to_point(comm, out, plan.bytes_from, encoding);
   const TrafficCounters& after = comm.counters();
   local.bytes_sent = after.bytes_sent - before.bytes_sent;
   local.messages_sent = after.messages_sent - before.messages_sent;
   for (std::size_t dest = 0; dest < ranks; ++dest) {
     local.bytes_to[dest] = after.bytes_to[dest] - before.bytes_to[dest];
-    DELTACAST_CHECK_EQ(local.bytes_to[dest], std::uint64_t{out[dest].size()});
+    // Plus the size of the part, with sparse parts through alltoallv (exchange_part_sizes).
+    const std::uint64_t sizes = encoding == FragmentEncoding::Sparse &&
+                                        method == ExchangeMethod::Alltoallv &&
+                                        dest != static_cast<std::size_t>(me)
+                                    ? sizeof(std::uint64_t)
+                                    : 0;
+    DELTACAST_CHECK_EQ(local.bytes_to[dest], std::uint64_t{out[dest].size()} + sizes);
   }
 
   for (std::size_t source = 0; source < ranks; ++source) {

@@ -200,8 +200,14 @@ class MpiCommunicator final : public Communicator {
     for (std::size_t i = 0; i < receives.size(); ++i) {
       int count = 0;
       mpi_check(MPI_Get_count(&statuses[i], MPI_BYTE, &count), "MPI_Get_count");
-      // A shorter message than announced means sender and receiver disagree on the fragments.
-      DELTACAST_CHECK_EQ(count, to_int(receives[i].bytes));
+      // A shorter message than announced means sender and receiver disagree on the fragments;
+      // a sparse one (at_most) is as long as the sender made it.
+      if (receives[i].at_most) {
+        DELTACAST_CHECK_LE(count, to_int(receives[i].bytes));
+        received[i].resize(static_cast<std::size_t>(count));
+      } else {
+        DELTACAST_CHECK_EQ(count, to_int(receives[i].bytes));
+      }
     }
     return received;
   }

@@ -30,7 +30,11 @@ std::vector<std::vector<std::byte>> SerialCommunicator::do_exchange(
   received.reserve(receives.size());
   for (std::size_t i = 0; i < sends.size(); ++i) {
     DELTACAST_CHECK_EQ(sends[i].dest, 0);
-    DELTACAST_CHECK_EQ(sends[i].bytes.size(), receives[i].bytes);
+    if (receives[i].at_most) {
+      DELTACAST_CHECK_LE(sends[i].bytes.size(), receives[i].bytes);
+    } else {
+      DELTACAST_CHECK_EQ(sends[i].bytes.size(), receives[i].bytes);
+    }
     received.emplace_back(sends[i].bytes.begin(), sends[i].bytes.end());
   }
   return received;

@@ -236,7 +236,7 @@ Rect swap_part(const Rect& screen, const CompositeChoice& choice, int ranks, int
 
 SwapResult swap_composite(Communicator& comm, const LocalImage& mine, const Rect& screen,
                           const std::vector<int>& visibility_rank, const CompositeChoice& choice,
-                          WirePixelFormat format, SwapStats* stats) {
+                          WirePixelFormat format, SwapStats* stats, FragmentEncoding encoding) {
   const int n = comm.size();
   const auto ranks = static_cast<std::size_t>(n);
   DELTACAST_CHECK_EQ(visibility_rank.size(), ranks);
@@ -308,15 +308,18 @@ SwapResult swap_composite(Communicator& comm, const LocalImage& mine, const Rect
     std::vector<SendBuffer> sends;
     std::vector<ReceiveSpec> receives;
     std::vector<std::size_t> received_from;  // member index of each receive
+    std::uint64_t active_px = 0;
     for (std::size_t t = 0; t < step.members.size(); ++t) {
       if (t == step.me) continue;
       const int peer = rank_at[static_cast<std::size_t>(step.members[t])];
       if (!step.send[t].empty()) {
-        append_fragment(out[t], kCompositedBlock, static_cast<int>(k), held, step.send[t], format);
+        append_fragment(out[t], kCompositedBlock, static_cast<int>(k), held, step.send[t], format,
+                        encoding, &active_px);
         sends.push_back(SendBuffer{peer, out[t]});
       }
       if (!step.receive[t].empty()) {
-        receives.push_back(ReceiveSpec{peer, fragment_wire_bytes(step.receive[t], format)});
+        receives.push_back(ReceiveSpec{peer, fragment_max_bytes(step.receive[t], format, encoding),
+                                       encoding == FragmentEncoding::Sparse});
         received_from.push_back(t);
       }
     }
@@ -324,6 +327,7 @@ SwapResult swap_composite(Communicator& comm, const LocalImage& mine, const Rect
     const std::vector<std::vector<std::byte>> got = comm.exchange(sends, receives);
     const TrafficCounters& after = comm.counters();
     SwapRound round;
+    round.active_px_sent = active_px;
     round.bytes_sent = after.bytes_sent - before.bytes_sent;
     round.messages_sent = after.messages_sent - before.messages_sent;
     round.bytes_to.assign(ranks, 0);
@@ -367,6 +371,7 @@ SwapResult swap_composite(Communicator& comm, const LocalImage& mine, const Rect
     local.bytes_sent += round.bytes_sent;
     local.messages_sent += round.messages_sent;
     local.pixels_sent += round.pixels_sent;
+    local.active_px_sent += round.active_px_sent;
     local.pixels_received += round.pixels_received;
     for (std::size_t d = 0; d < ranks; ++d) local.bytes_to[d] += round.bytes_to[d];
     local.rounds.push_back(std::move(round));

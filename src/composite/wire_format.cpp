@@ -2,6 +2,7 @@
 
 #include <Imath/half.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -153,33 +154,80 @@ std::size_t fragment_wire_bytes(const Rect& rect, WirePixelFormat format) {
   return kFragmentHeaderBytes + static_cast<std::size_t>(rect.area()) * wire_pixel_bytes(format);
 }
 
-void append_fragment(std::vector<std::byte>& out, int block, int region, const Image& source,
-                     const Rect& rect, WirePixelFormat format) {
+std::size_t fragment_max_bytes(const Rect& rect, WirePixelFormat format,
+                               FragmentEncoding encoding) {
+  if (encoding == FragmentEncoding::Dense) return fragment_wire_bytes(rect, format);
+  const auto area = static_cast<std::size_t>(rect.area());
+  return fragment_wire_bytes(rect, format) + sizeof(std::uint32_t) +
+         (area / 2 + 1) * 2 * sizeof(std::uint32_t);
+}
+
+std::size_t append_fragment(std::vector<std::byte>& out, int block, int region, const Image& source,
+                            const Rect& rect, WirePixelFormat format, FragmentEncoding encoding,
+                            std::uint64_t* active_px) {
   DELTACAST_CHECK(!rect.empty());
   DELTACAST_CHECK(intersect(rect, source.rect()) == rect);
   DELTACAST_CHECK_GE(region, 0);
   DELTACAST_CHECK_LE(rect.area(), std::int64_t{UINT32_MAX});
-  const Header header{kFragmentMagic,
-                      kFragmentVersion,
-                      static_cast<std::uint8_t>(format),
-                      block,
-                      region,
-                      rect.x0,
-                      rect.y0,
-                      rect.x1,
-                      rect.y1,
-                      static_cast<std::uint32_t>(rect.area())};
+  const bool sparse = encoding == FragmentEncoding::Sparse;
+  const auto code = static_cast<std::uint8_t>(static_cast<std::uint8_t>(format) |
+                                              (sparse ? kSparseFormatBit : 0u));
+  const Header header{
+      kFragmentMagic, kFragmentVersion, code,    block,   region,
+      rect.x0,        rect.y0,          rect.x1, rect.y1, static_cast<std::uint32_t>(rect.area())};
   const std::size_t start = out.size();
-  out.resize(start + fragment_wire_bytes(rect, format));
+  const auto width = static_cast<std::size_t>(rect.width());
+  const std::size_t pixel_bytes = wire_pixel_bytes(format);
+  const std::size_t row_bytes = width * pixel_bytes;
+  if (!sparse) {
+    if (active_px != nullptr) *active_px += static_cast<std::uint64_t>(rect.area());
+    out.resize(start + fragment_wire_bytes(rect, format));
+    std::byte* p = out.data() + start;
+    std::memcpy(p, &header, sizeof header);
+    p += sizeof header;
+    for (int y = rect.y0; y < rect.y1; ++y) {
+      encode_row(p, &source.at(rect.x0, y), width, format);
+      p += row_bytes;
+    }
+    return out.size() - start;
+  }
+  // Runs alternate empty, active, ... starting with a (possibly empty) empty run.
+  std::vector<std::uint32_t> runs;
+  std::vector<std::byte> active;
+  std::vector<std::byte> row(row_bytes);
+  std::uint32_t run = 0;
+  bool in_active = false;
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    encode_row(row.data(), &source.at(rect.x0, y), width, format);
+    for (std::size_t i = 0; i < width; ++i) {
+      const std::byte* px = row.data() + i * pixel_bytes;
+      const bool empty =
+          std::all_of(px, px + pixel_bytes, [](std::byte b) { return b == std::byte{0}; });
+      if (empty == in_active) {
+        runs.push_back(run);
+        run = 0;
+        in_active = !in_active;
+      }
+      ++run;
+      if (!empty) active.insert(active.end(), px, px + pixel_bytes);
+    }
+  }
+  runs.push_back(run);
+  if (runs.size() % 2 == 1) runs.push_back(0);
+  const auto pairs = static_cast<std::uint32_t>(runs.size() / 2);
+  out.resize(start + sizeof header + sizeof pairs + runs.size() * sizeof(std::uint32_t) +
+             active.size());
   std::byte* p = out.data() + start;
   std::memcpy(p, &header, sizeof header);
   p += sizeof header;
-  const auto width = static_cast<std::size_t>(rect.width());
-  const std::size_t row_bytes = width * wire_pixel_bytes(format);
-  for (int y = rect.y0; y < rect.y1; ++y) {
-    encode_row(p, &source.at(rect.x0, y), width, format);
-    p += row_bytes;
-  }
+  std::memcpy(p, &pairs, sizeof pairs);
+  p += sizeof pairs;
+  std::memcpy(p, runs.data(), runs.size() * sizeof(std::uint32_t));
+  p += runs.size() * sizeof(std::uint32_t);
+  if (!active.empty()) std::memcpy(p, active.data(), active.size());
+  if (active_px != nullptr) *active_px += active.size() / pixel_bytes;
+  DELTACAST_CHECK_LE(out.size() - start, fragment_max_bytes(rect, format, encoding));
+  return out.size() - start;
 }
 
 std::vector<Fragment> decode_fragments(std::span<const std::byte> bytes, WirePixelFormat expected) {
@@ -195,9 +243,10 @@ std::vector<Fragment> decode_fragments(std::span<const std::byte> bytes, WirePix
       corrupt(offset, "version " + std::to_string(h.version) + ", expected " +
                           std::to_string(kFragmentVersion));
     }
-    if (!known_format(h.format))
-      corrupt(offset, "unknown pixel format " + std::to_string(h.format));
-    const auto format = static_cast<WirePixelFormat>(h.format);
+    const bool sparse = (h.format & kSparseFormatBit) != 0;
+    const auto code = static_cast<std::uint8_t>(h.format & ~kSparseFormatBit);
+    if (!known_format(code)) corrupt(offset, "unknown pixel format " + std::to_string(h.format));
+    const auto format = static_cast<WirePixelFormat>(code);
     if (format != expected) {
       corrupt(offset, "pixel format " + std::string(to_string(format)) + ", expected " +
                           std::string(to_string(expected)));
@@ -212,12 +261,59 @@ std::vector<Fragment> decode_fragments(std::span<const std::byte> bytes, WirePix
     if (width * height != std::int64_t{h.pixel_count}) {
       corrupt(offset, "pixel count " + std::to_string(h.pixel_count) + " does not match the rect");
     }
-    const std::size_t pixel_bytes = std::size_t{h.pixel_count} * wire_pixel_bytes(format);
+    const std::size_t bpp = wire_pixel_bytes(format);
     offset += kFragmentHeaderBytes;
-    if (bytes.size() - offset < pixel_bytes) corrupt(offset, "message ends inside the pixels");
-    Fragment f{h.block, h.region, Image(rect)};
-    decode_pixels(f.image.pixels().data(), bytes.data() + offset, h.pixel_count, format);
-    offset += pixel_bytes;
+    if (!sparse) {
+      const std::size_t pixel_bytes = std::size_t{h.pixel_count} * bpp;
+      if (bytes.size() - offset < pixel_bytes) corrupt(offset, "message ends inside the pixels");
+      Fragment f{h.block, h.region, Image(rect), FragmentEncoding::Dense};
+      decode_pixels(f.image.pixels().data(), bytes.data() + offset, h.pixel_count, format);
+      offset += pixel_bytes;
+      fragments.push_back(std::move(f));
+      continue;
+    }
+    std::uint32_t pairs = 0;
+    if (bytes.size() - offset < sizeof pairs) corrupt(offset, "message ends inside the runs");
+    std::memcpy(&pairs, bytes.data() + offset, sizeof pairs);
+    offset += sizeof pairs;
+    if (pairs == 0 || std::uint64_t{pairs} > std::uint64_t{h.pixel_count} / 2 + 1) {
+      corrupt(offset, std::to_string(pairs) + " run pairs for " + std::to_string(h.pixel_count) +
+                          " pixels");
+    }
+    if ((bytes.size() - offset) / (2 * sizeof(std::uint32_t)) < pairs) {
+      corrupt(offset, "message ends inside the runs");
+    }
+    std::vector<std::uint32_t> runs(2 * std::size_t{pairs});
+    std::memcpy(runs.data(), bytes.data() + offset, runs.size() * sizeof(std::uint32_t));
+    offset += runs.size() * sizeof(std::uint32_t);
+    std::uint64_t total = 0, active = 0;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const bool first = i == 0, last = i + 1 == runs.size();
+      if (runs[i] == 0 && !first && !last) corrupt(offset, "an inner run of length 0");
+      total += runs[i];
+      if (i % 2 == 1) active += runs[i];
+    }
+    if (total != h.pixel_count) {
+      corrupt(offset,
+              "runs of " + std::to_string(total) + " pixels for " + std::to_string(h.pixel_count));
+    }
+    if ((bytes.size() - offset) / bpp < active) corrupt(offset, "message ends inside the pixels");
+    Fragment f{h.block, h.region, Image(rect), FragmentEncoding::Sparse};
+    Rgba* pixels = f.image.pixels().data();
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < runs.size(); i += 2) {
+      at += runs[i];
+      const std::size_t count = runs[i + 1];
+      const std::byte* in = bytes.data() + offset;
+      for (std::size_t k = 0; k < count * bpp; k += bpp) {
+        if (std::all_of(in + k, in + k + bpp, [](std::byte b) { return b == std::byte{0}; })) {
+          corrupt(offset + k, "an active pixel of zero bytes");
+        }
+      }
+      decode_pixels(pixels + at, in, count, format);
+      at += count;
+      offset += count * bpp;
+    }
     fragments.push_back(std::move(f));
   }
   return fragments;

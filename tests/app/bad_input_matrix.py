@@ -120,7 +120,8 @@ OPTION_CASES = [Case("option" + opt.replace("-", "_"), [opt, value], expect=[opt
     ("--surface-colour", "2,0,0"), ("--tf-range", "1,0"), ("--ortho", "-1"), ("--assign", "spiral"),
     ("--exchange", "smoke-signals"), ("--shininess", "0"), ("--opacity-unit", "0"),
     ("--hop-latency-us", "-1"), ("--node-channel-mbps", "0"), ("--receive-overhead-us", "-1"),
-    ("--node", "i960"), ("--composite", "radix-2")]]
+    ("--node", "i960"), ("--composite", "radix-2"),
+    ("--sparse", "yes")]]
 
 BAD_CASES = FILE_CASES + OPTION_CASES + [
     Case("unknown_option", ["--bogus"], expect=["--bogus"]),

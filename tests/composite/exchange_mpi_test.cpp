@@ -4,6 +4,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -151,6 +152,106 @@ double channel_error_bound(WirePixelFormat format) {
 // fragment's colour rounds up and its alpha rounds down in front of a bright opaque back, so
 // n d alone does not bound colour. Float32 compositing adds its own rounding on top.
 constexpr double kFloatSlack = 1e-6;
+
+// A pixel is empty on the wire when all four channels come back +0 (its bytes in the format are
+// all zero: no other value of any format decodes to +0).
+bool empty_on_wire(const Rgba& p, WirePixelFormat format) {
+  const Rgba q = wire_rounded(p, format);
+  for (float c : {q.r, q.g, q.b, q.a}) {
+    if (std::bit_cast<std::uint32_t>(c) != 0) return false;
+  }
+  return true;
+}
+
+// The sparse size of the fragment of `image` inside `r`, from its pixels: header, run pair count,
+// one pair per run of active pixels plus one when the rect ends with an empty run, the active
+// pixels.
+std::uint64_t counted_sparse_bytes(const Image& image, const Rect& r, WirePixelFormat format) {
+  std::uint64_t active = 0, active_runs = 0;
+  bool previous_active = false, last_empty = false;
+  for (int y = r.y0; y < r.y1; ++y) {
+    for (int x = r.x0; x < r.x1; ++x) {
+      const bool a = !empty_on_wire(image.at(x, y), format);
+      if (a) ++active;
+      if (a && !previous_active) ++active_runs;
+      previous_active = a;
+      last_empty = !a;
+    }
+  }
+  const std::uint64_t pairs = active_runs + (last_empty ? 1 : 0);
+  return kFragmentHeaderBytes + 4 + 8 * pairs + counted_pixel_bytes(format) * active;
+}
+
+// The synthetic image with holes: whole rows, a diagonal band and single pixels made transparent,
+// -0 kept in one channel of a few (not empty in float32), and faint pixels that only the small
+// formats round to empty.
+LocalImage with_holes(LocalImage local) {
+  const Rect& r = local.image.rect();
+  for (int y = r.y0; y < r.y1; ++y) {
+    for (int x = r.x0; x < r.x1; ++x) {
+      Rgba& p = local.image.at(x, y);
+      const int k = (3 * x + 5 * y) % 11;
+      if (y % 4 == 1 || k < 4) p = Rgba{};
+      if (k == 5) p = Rgba{-0.0f, 0, 0, 0};
+      if (k == 6) p = Rgba{1e-7f, 0, 0, 1e-7f};
+    }
+  }
+  return local;
+}
+
+// Sparse fragments: bit for bit the dense ones, and the bytes counted from the pixels.
+void check_sparse(Communicator& comm, const Case& c, WirePixelFormat format, Verdict& v) {
+  const int me = comm.rank(), n = comm.size();
+  const RegionGrid grid = make_region_grid(c.width_px, c.height_px, c.region_px);
+  const std::vector<int> owner = assign_regions(grid, n, c.assignment, c.seed);
+  const LocalImage mine = with_holes(synthetic_image(me, c.width_px, c.height_px, c.seed, 0.4));
+  std::uint64_t expected_bytes = 0, expected_messages = 0, empty_px = 0, sent_px = 0;
+  std::vector<std::uint64_t> to(static_cast<std::size_t>(n), 0);
+  for (int region = 0; region < grid.count(); ++region) {
+    const Rect r = intersect(mine.image.rect(), grid.rect(region));
+    const int o = owner[static_cast<std::size_t>(region)];
+    if (r.empty() || o == me) continue;
+    to[static_cast<std::size_t>(o)] += counted_sparse_bytes(mine.image, r, format);
+    sent_px += static_cast<std::uint64_t>(r.area());
+    for (int y = r.y0; y < r.y1; ++y) {
+      for (int x = r.x0; x < r.x1; ++x) empty_px += empty_on_wire(mine.image.at(x, y), format);
+    }
+  }
+  for (std::uint64_t b : to) {
+    expected_bytes += b;
+    expected_messages += b > 0 ? 1 : 0;
+  }
+  ExchangeStats dense_stats;
+  const std::vector<Fragment> dense =
+      redistribute(comm, mine, grid, owner, ExchangeMethod::PointToPoint, &dense_stats, format);
+  for (ExchangeMethod method : {ExchangeMethod::Alltoallv, ExchangeMethod::PointToPoint}) {
+    const std::string what = c.name() + " sparse " + std::string(to_string(method)) + " " +
+                             std::string(to_string(format));
+    // alltoallv first sends every other rank the size of its part, 8 bytes each.
+    const bool sizes = method == ExchangeMethod::Alltoallv && n > 1;
+    ExchangeStats stats;
+    const std::vector<Fragment> sparse =
+        redistribute(comm, mine, grid, owner, method, &stats, format, FragmentEncoding::Sparse);
+    v.expect(same_fragments(dense, sparse), what + ": fragments differ from the dense ones");
+    const std::uint64_t want =
+        expected_bytes + (sizes ? 8u * static_cast<std::uint64_t>(n - 1) : 0);
+    v.expect(stats.bytes_sent == want, what + ": bytes sent " + std::to_string(stats.bytes_sent) +
+                                           " vs counted " + std::to_string(want));
+    v.expect(
+        stats.messages_sent == (sizes ? static_cast<std::uint64_t>(n - 1) : 0) + expected_messages,
+        what + ": messages sent");
+    v.expect(stats.pixels_sent == dense_stats.pixels_sent, what + ": pixels sent");
+    v.expect(stats.bytes_kept_local == dense_stats.bytes_kept_local, what + ": bytes kept local");
+  }
+  // The holes must matter: a fair share of the pixels sent are empty, and with regions of 16 px
+  // and more (runs long enough to pay for their pairs) sparse sends less than dense.
+  if (sent_px >= 100) {
+    v.expect(4 * empty_px >= sent_px, c.name() + ": too few empty pixels in the sparse case");
+    if (c.region_px >= 16) {
+      v.expect(expected_bytes < dense_stats.bytes_sent, c.name() + ": sparse not smaller");
+    }
+  }
+}
 
 void check_case(Communicator& comm, const Case& c, WirePixelFormat format, Verdict& v) {
   const int me = comm.rank(), n = comm.size();
@@ -363,7 +464,10 @@ int run() {
   }
   for (WirePixelFormat format :
        {WirePixelFormat::Float32, WirePixelFormat::Half, WirePixelFormat::Unorm8}) {
-    for (const Case& c : cases) check_case(*comm, c, format, v);
+    for (const Case& c : cases) {
+      check_case(*comm, c, format, v);
+      check_sparse(*comm, c, format, v);
+    }
   }
 
   // A frame of zero pixels (the paper's redistribution-only test program) moves the same bytes.

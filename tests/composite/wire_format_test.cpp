@@ -238,5 +238,186 @@ TEST(WireFormat, AppendChecksItsArguments) {
   EXPECT_TRUE(bytes.empty());
 }
 
+// Sparse fragments (wire_format.h, the active-pixel layout).
+
+std::vector<std::uint32_t> runs_of(const std::vector<std::byte>& bytes) {
+  std::uint32_t pairs = 0;
+  std::memcpy(&pairs, bytes.data() + 32, sizeof pairs);
+  std::vector<std::uint32_t> runs(2 * std::size_t{pairs});
+  std::memcpy(runs.data(), bytes.data() + 36, runs.size() * sizeof(std::uint32_t));
+  return runs;
+}
+
+// Encodes `image` whole in both layouts; the sparse one must decode to the dense one bit for bit.
+std::vector<std::byte> sparse_round_trip(const Image& image, WirePixelFormat format) {
+  std::vector<std::byte> dense, sparse;
+  append_fragment(dense, 2, 9, image, image.rect(), format);
+  const std::size_t n =
+      append_fragment(sparse, 2, 9, image, image.rect(), format, FragmentEncoding::Sparse);
+  EXPECT_EQ(n, sparse.size());
+  EXPECT_LE(n, fragment_max_bytes(image.rect(), format, FragmentEncoding::Sparse));
+  EXPECT_EQ(static_cast<unsigned>(sparse[3]), static_cast<unsigned>(format) | 0x80u);
+  const std::vector<Fragment> a = decode_fragments(dense, format);
+  const std::vector<Fragment> b = decode_fragments(sparse, format);
+  EXPECT_EQ(a.size(), 1u);
+  EXPECT_EQ(b.size(), 1u);
+  if (a.size() == 1 && b.size() == 1) {
+    EXPECT_EQ(b[0].encoding, FragmentEncoding::Sparse);
+    EXPECT_EQ(a[0].encoding, FragmentEncoding::Dense);
+    EXPECT_EQ(b[0].block, 2);
+    EXPECT_EQ(b[0].region, 9);
+    EXPECT_EQ(b[0].image.rect(), image.rect());
+    EXPECT_EQ(std::memcmp(a[0].image.pixels().data(), b[0].image.pixels().data(),
+                          a[0].image.pixels().size() * sizeof(Rgba)),
+              0);
+    // Encoding what was decoded gives back the same bytes.
+    std::vector<std::byte> again;
+    append_fragment(again, 2, 9, b[0].image, image.rect(), format, FragmentEncoding::Sparse);
+    EXPECT_EQ(again, sparse);
+  }
+  return sparse;
+}
+
+TEST(SparseWireFormat, AllEmptyIsOneEmptyRun) {
+  for (WirePixelFormat format : kFormats) {
+    const Image image({3, 4, 10, 9});
+    const std::vector<std::byte> bytes = sparse_round_trip(image, format);
+    EXPECT_EQ(bytes.size(), 32u + 4u + 8u);
+    EXPECT_EQ(runs_of(bytes), (std::vector<std::uint32_t>{35, 0}));
+  }
+}
+
+TEST(SparseWireFormat, AllActiveIsOneActiveRunAndEveryPixel) {
+  for (WirePixelFormat format : kFormats) {
+    Image image({0, 0, 6, 5});
+    for (Rgba& p : image.pixels()) p = {0.5f, 0.25f, 0.125f, 0.75f};
+    const std::vector<std::byte> bytes = sparse_round_trip(image, format);
+    EXPECT_EQ(bytes.size(), 32u + 4u + 8u + 30u * wire_pixel_bytes(format));
+    EXPECT_EQ(runs_of(bytes), (std::vector<std::uint32_t>{0, 30}));
+  }
+}
+
+TEST(SparseWireFormat, AlternatingPixelsAcrossRows) {
+  // 5 x 3: active where x + y is even, so rows continue each other's alternation.
+  for (WirePixelFormat format : kFormats) {
+    Image image({0, 0, 5, 3});
+    for (int y = 0; y < 3; ++y) {
+      for (int x = 0; x < 5; ++x) {
+        if ((x + y) % 2 == 0) image.at(x, y) = {0.1f, 0.2f, 0.3f, 0.4f};
+      }
+    }
+    const std::vector<std::byte> bytes = sparse_round_trip(image, format);
+    // 15 pixels a-e-a-...-a: 8 active, 7 empty, 8 pairs (0,1), (1,1) x 7.
+    std::vector<std::uint32_t> expected{0, 1};
+    for (int i = 0; i < 7; ++i) expected.insert(expected.end(), {1, 1});
+    EXPECT_EQ(runs_of(bytes), expected);
+    EXPECT_EQ(bytes.size(), 32u + 4u + 8u * 8u + 8u * wire_pixel_bytes(format));
+  }
+  // Starting and ending empty: the last pair's active run is 0.
+  Image image({0, 0, 4, 1});
+  image.at(1, 0) = {0.5f, 0.5f, 0.5f, 0.5f};
+  EXPECT_EQ(runs_of(sparse_round_trip(image, WirePixelFormat::Float32)),
+            (std::vector<std::uint32_t>{1, 1, 2, 0}));
+}
+
+TEST(SparseWireFormat, EmptyMeansZeroOnTheWire) {
+  Image image({0, 0, 3, 1});
+  image.at(0, 0) = {-0.0f, 0, 0, 0};          // -0 has a bit set: active in float32 and half
+  image.at(1, 0) = {1e-6f, 1e-6f, 0, 1e-6f};  // rounds to 0 in unorm8 only
+  image.at(2, 0) = {0, 0, 0, 0};              // empty everywhere
+  EXPECT_EQ(runs_of(sparse_round_trip(image, WirePixelFormat::Float32)),
+            (std::vector<std::uint32_t>{0, 2, 1, 0}));
+  EXPECT_EQ(runs_of(sparse_round_trip(image, WirePixelFormat::Half)),
+            (std::vector<std::uint32_t>{0, 2, 1, 0}));
+  EXPECT_EQ(runs_of(sparse_round_trip(image, WirePixelFormat::Unorm8)),
+            (std::vector<std::uint32_t>{3, 0}));
+}
+
+TEST(SparseWireFormat, RandomHolesAndSubRects) {
+  std::mt19937 rng(5);
+  for (WirePixelFormat format : kFormats) {
+    Image image = random_image({-3, 2, 37, 29}, 11);
+    for (Rgba& p : image.pixels()) {
+      if (rng() % 3 != 0) p = Rgba{};
+    }
+    sparse_round_trip(image, format);
+    // Two sparse fragments of parts of the image, back to back, and a dense one after them.
+    std::vector<std::byte> bytes;
+    const Rect a{0, 5, 9, 6}, b{30, 20, 37, 29}, c{-3, 2, 1, 4};
+    append_fragment(bytes, 1, 0, image, a, format, FragmentEncoding::Sparse);
+    append_fragment(bytes, 1, 1, image, b, format, FragmentEncoding::Sparse);
+    append_fragment(bytes, 1, 2, image, c, format);
+    const std::vector<Fragment> got = decode_fragments(bytes, format);
+    ASSERT_EQ(got.size(), 3u);
+    EXPECT_EQ(got[1].image.rect(), b);
+    EXPECT_EQ(got[2].encoding, FragmentEncoding::Dense);
+    for (const Fragment& f : got) expect_pixels_from(f, image, format);
+    // Every truncation of the message is refused or ends at a fragment boundary.
+    for (std::size_t n = 1; n < bytes.size(); ++n) {
+      const std::vector<std::byte> prefix(bytes.begin(),
+                                          bytes.begin() + static_cast<std::ptrdiff_t>(n));
+      try {
+        const std::size_t count = decode_fragments(prefix, format).size();
+        EXPECT_TRUE(count == 1 || count == 2) << n;
+      } catch (const InternalError&) {
+      }
+    }
+  }
+}
+
+TEST(SparseWireFormat, MaxBytesBoundsTheWorstCase) {
+  // Alternating single pixels give the most pairs: area / 2 + 1 with an odd start.
+  for (const Rect& r : {Rect{0, 0, 1, 1}, Rect{0, 0, 4, 1}, Rect{0, 0, 7, 3}, Rect{0, 0, 8, 8}}) {
+    for (int start = 0; start < 2; ++start) {
+      Image image(r);
+      for (std::size_t i = 0; i < image.pixels().size(); ++i) {
+        if ((i + static_cast<std::size_t>(start)) % 2 == 0) image.pixels()[i] = {1, 1, 1, 1};
+      }
+      for (WirePixelFormat format : kFormats) {
+        const std::vector<std::byte> bytes = sparse_round_trip(image, format);
+        EXPECT_LE(bytes.size(), fragment_max_bytes(r, format, FragmentEncoding::Sparse));
+      }
+    }
+  }
+  EXPECT_EQ(fragment_max_bytes({0, 0, 3, 2}, WirePixelFormat::Half, FragmentEncoding::Dense),
+            fragment_wire_bytes({0, 0, 3, 2}, WirePixelFormat::Half));
+}
+
+TEST(SparseWireFormat, NonCanonicalOrCorruptRunsAreRejected) {
+  Image image({0, 0, 4, 1});
+  image.at(1, 0) = {0.5f, 0.5f, 0.5f, 0.5f};
+  image.at(2, 0) = {0.5f, 0.5f, 0.5f, 0.5f};
+  const WirePixelFormat f = WirePixelFormat::Float32;
+  std::vector<std::byte> good;
+  append_fragment(good, 0, 0, image, image.rect(), f, FragmentEncoding::Sparse);
+  ASSERT_EQ(runs_of(good), (std::vector<std::uint32_t>{1, 2, 1, 0}));
+  const auto with_u32 = [&](std::size_t offset, std::uint32_t value) {
+    std::vector<std::byte> bytes = good;
+    std::memcpy(bytes.data() + offset, &value, sizeof value);
+    return bytes;
+  };
+  EXPECT_NO_THROW(decode_fragments(good, f));
+  EXPECT_THROW(decode_fragments(with_u32(32, 0), f), InternalError);  // no pairs
+  EXPECT_THROW(decode_fragments(with_u32(32, 4), f), InternalError);  // more than area/2+1
+  EXPECT_THROW(decode_fragments(with_u32(32, 3), f), InternalError);  // runs past the end
+  EXPECT_THROW(decode_fragments(with_u32(40, 1), f), InternalError);  // sum 3, not 4
+  EXPECT_THROW(decode_fragments(with_u32(44, 0), f), InternalError);  // inner run of 0
+  EXPECT_THROW(decode_fragments(with_u32(36, 0xFFFFFFFFu), f), InternalError);  // huge run
+  // A trailing active run past the pixel count.
+  EXPECT_THROW(decode_fragments(with_u32(48, 1), f), InternalError);
+  // An active pixel of zero bytes is not canonical (it would be encoded as empty).
+  std::vector<std::byte> zero = good;
+  std::memset(zero.data() + 52, 0, 16);
+  EXPECT_THROW(decode_fragments(zero, f), InternalError);
+  // Truncated inside the count, the runs and the pixels.
+  for (std::size_t n : {33u, 40u, 52u, 60u, 83u}) {
+    const std::vector<std::byte> prefix(good.begin(),
+                                        good.begin() + static_cast<std::ptrdiff_t>(n));
+    EXPECT_THROW(decode_fragments(prefix, f), InternalError) << n;
+  }
+  // The sparse bit on another format than expected is still that format.
+  EXPECT_THROW(decode_fragments(good, WirePixelFormat::Half), InternalError);
+}
+
 }  // namespace
 }  // namespace deltacast

@@ -1,7 +1,8 @@
 // Fuzz target: the fragment decoder on arbitrary bytes. The first byte chooses the pixel format the
 // receiver expects, the rest is the message. InternalError is the documented answer to a corrupt
-// message. What decodes must encode back to the same bytes for the formats whose decoding is
-// one-to-one (float32 and unorm8; half is not, since a signalling NaN comes back quiet).
+// message. What decodes must encode back to the same bytes, in the layout it came in (dense or
+// sparse), for the formats whose decoding is one-to-one (float32 and unorm8; half is not, since a
+// signalling NaN comes back quiet).
 #include <cstring>
 #include <span>
 #include <vector>
@@ -24,7 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (format == WirePixelFormat::Half) return 0;
   std::vector<std::byte> again;
   for (const Fragment& f : fragments) {
-    append_fragment(again, f.block, f.region, f.image, f.image.rect(), format);
+    append_fragment(again, f.block, f.region, f.image, f.image.rect(), format, f.encoding);
   }
   DELTACAST_CHECK_EQ(again.size(), message.size());
   DELTACAST_CHECK(again.empty() || std::memcmp(again.data(), message.data(), again.size()) == 0);

@@ -1,9 +1,11 @@
 // Partition invariance (DESIGN.md invariant 1) and counted bytes (invariant 5), under mpirun.
 //
-// Every rank runs the whole pipeline for a set of scenes; the root also renders each scene with
-// the one-rank pipeline (a SerialCommunicator) and compares. Every rank checks its own reported
-// redistribution bytes against a count it makes from the rectangles. Verdicts are reduced over
-// ranks, so a failure anywhere fails the test on every rank.
+// Every rank runs the whole pipeline for a set of scenes, dense and with --sparse on; the root
+// also renders each scene with the one-rank pipeline (a SerialCommunicator) and compares, and
+// checks that the sparse frame is bit for bit the dense one. Every rank checks its own reported
+// bytes against a count it makes from the rectangles (dense) and from the local images' pixels
+// (sparse: the active pixels and their runs). Verdicts are reduced over ranks, so a failure
+// anywhere fails the test on every rank.
 #include <mpi.h>
 
 #include <unistd.h>
@@ -96,43 +98,105 @@ Rect hull(const Rect& a, const Rect& b) {
               std::max(a.y1, b.y1)};
 }
 
+// A pixel is empty on the wire (sparse fragments leave it out) when all four channels come back
+// +0: its bytes in the format are all zero, and no other value of any format decodes to +0.
+bool empty_on_wire(const Rgba& p, WirePixelFormat format) {
+  const Rgba q = wire_rounded(p, format);
+  return std::bit_cast<std::uint32_t>(q.r) == 0 && std::bit_cast<std::uint32_t>(q.g) == 0 &&
+         std::bit_cast<std::uint32_t>(q.b) == 0 && std::bit_cast<std::uint32_t>(q.a) == 0;
+}
+
+// The wire size of the fragment of `image` inside `r` (empty: nothing is sent). Dense: header and
+// every pixel. Sparse, counted from the pixels: header, run pair count, a pair per run of active
+// pixels plus one when `r` ends with an empty run, the active pixels.
+std::uint64_t message_bytes(const Image& image, const Rect& r, WirePixelFormat format,
+                            bool sparse) {
+  if (r.empty()) return 0;
+  const std::uint64_t pixel_bytes = wire_pixel_bytes(format);
+  if (!sparse) return 32 + pixel_bytes * static_cast<std::uint64_t>(r.area());
+  std::uint64_t active = 0, active_runs = 0;
+  bool previous = false, last_empty = false;
+  for (int y = r.y0; y < r.y1; ++y) {
+    for (int x = r.x0; x < r.x1; ++x) {
+      const bool a = !empty_on_wire(image.at(x, y), format);
+      active += a ? 1 : 0;
+      active_runs += a && !previous ? 1 : 0;
+      previous = a;
+      last_empty = !a;
+    }
+  }
+  return 32 + 4 + 8 * (active_runs + (last_empty ? 1 : 0)) + pixel_bytes * active;
+}
+
 // Bytes sent by each visibility position in binary swap or radix-k, counted from every position's
-// rectangle as swap_composite.h describes the schemes: for binary swap the extra ranks' whole
+// local image as swap_composite.h describes the schemes: for binary swap the extra ranks' whole
 // images to the rank in front, then (for both) rounds in which groups of k participants, 1, k1,
 // k1 k2, ... apart, cut their common part into k strips across its longer side, the j-th from the
 // front keeping the j-th, and each sends its bounding rectangle's pixels inside every other strip.
-std::vector<std::uint64_t> swap_bytes(std::vector<Rect> content, const Rect& screen,
-                                      const CompositeChoice& choice, std::uint64_t pixel_bytes) {
-  const std::size_t n = content.size();
+// The pixels are followed too (what a sparse message carries depends on them): each holder keeps
+// its own pixels as they are and composites front to back what the others send, rounded by the
+// wire.
+std::vector<std::uint64_t> swap_bytes(const std::vector<Image>& local, const Rect& screen,
+                                      const CompositeChoice& choice, WirePixelFormat format,
+                                      bool sparse) {
+  const std::size_t n = local.size();
   std::vector<std::uint64_t> bytes(n, 0);
-  const auto message = [&](const Rect& r) {
-    return r.empty() ? 0 : 32 + pixel_bytes * static_cast<std::uint64_t>(r.area());
-  };
   struct Holder {
     std::size_t position;
-    Rect content, part;
+    Image held;  // rect: the holder's content rectangle
+    Rect part;
+  };
+  const auto message = [&](const Image& held, const Rect& r) {
+    return message_bytes(held, r, format, sparse);
+  };
+  // `pieces` front to back (image, the part of it that counts), composited into `rect`; piece
+  // `own` is the holder's own, not rounded again.
+  const auto merge = [&](const Rect& rect, const std::vector<std::pair<const Image*, Rect>>& pieces,
+                         std::size_t own) {
+    Image out(rect);
+    for (std::size_t t = 0; t < pieces.size(); ++t) {
+      const auto& [image, r] = pieces[t];
+      for (int y = r.y0; y < r.y1; ++y) {
+        for (int x = r.x0; x < r.x1; ++x) {
+          const Rgba& p = image->at(x, y);
+          out.at(x, y) = over(out.at(x, y), t == own ? p : wire_rounded(p, format));
+        }
+      }
+    }
+    return out;
   };
   std::vector<Holder> holders;
   std::vector<int> factors = resolved_composite(choice, static_cast<int>(n)).factors;
+  const auto start = [&](std::size_t p) {
+    const Rect r = intersect(local[p].rect(), screen);
+    Image held(r);
+    for (int y = r.y0; y < r.y1; ++y) {
+      for (int x = r.x0; x < r.x1; ++x) held.at(x, y) = wire_rounded(local[p].at(x, y), format);
+    }
+    return held;
+  };
   if (choice.scheme == CompositeScheme::BinarySwap) {
     std::size_t m = 1;
     while (2 * m <= n) m *= 2;
     factors.assign(static_cast<std::size_t>(std::countr_zero(m)), 2);
     for (std::size_t p = 0; p < n; ++p) {
+      Image held = start(p);
       if (p < 2 * (n - m) && p % 2 == 1) {
-        bytes[p] += message(content[p]);
-        holders.back().content = hull(holders.back().content, content[p]);
+        bytes[p] += message(held, held.rect());
+        Holder& front = holders.back();
+        front.held = merge(hull(front.held.rect(), held.rect()),
+                           {{&front.held, front.held.rect()}, {&held, held.rect()}}, 0);
       } else {
-        holders.push_back({p, content[p], screen});
+        holders.push_back({p, std::move(held), screen});
       }
     }
   } else {
-    for (std::size_t p = 0; p < n; ++p) holders.push_back({p, content[p], screen});
+    for (std::size_t p = 0; p < n; ++p) holders.push_back({p, start(p), screen});
   }
   std::size_t stride = 1;
   for (const int factor : factors) {
     const auto k = static_cast<std::size_t>(factor);
-    std::vector<Holder> next = holders;
+    std::vector<Holder> next;
     for (std::size_t q = 0; q < holders.size(); ++q) {
       const std::size_t digit = (q / stride) % k, base = q - digit * stride;
       const Rect& d = holders[q].part;
@@ -147,68 +211,138 @@ std::vector<std::uint64_t> swap_bytes(std::vector<Rect> content, const Rect& scr
         return r;
       };
       Rect merged;
+      std::vector<std::pair<const Image*, Rect>> pieces;
       for (std::size_t t = 0; t < k; ++t) {
-        if (t != digit)
-          bytes[holders[q].position] += message(intersect(holders[q].content, strip(t)));
-        merged = hull(merged, intersect(holders[base + t * stride].content, strip(digit)));
+        const Image& theirs = holders[base + t * stride].held;
+        if (t != digit) {
+          bytes[holders[q].position] +=
+              message(holders[q].held, intersect(holders[q].held.rect(), strip(t)));
+        }
+        const Rect r = intersect(theirs.rect(), strip(digit));
+        merged = hull(merged, r);
+        pieces.emplace_back(&theirs, r);
       }
-      next[q].part = strip(digit);
-      next[q].content = merged;
+      next.push_back({holders[q].position, merge(merged, pieces, digit), strip(digit)});
     }
-    holders = next;
+    holders = std::move(next);
     stride *= k;
   }
   return bytes;
 }
 
+// Every rank's local image, in rank order, on every rank.
+std::vector<Image> all_local_images(const Image& mine) {
+  int n = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &n);
+  const Rect& m = mine.rect();
+  const int rect[4] = {m.x0, m.y0, m.x1, m.y1};
+  std::vector<int> rects(4 * static_cast<std::size_t>(n));
+  MPI_Allgather(rect, 4, MPI_INT, rects.data(), 4, MPI_INT, MPI_COMM_WORLD);
+  std::vector<Image> images;
+  std::vector<int> counts, displs;
+  int total = 0;
+  for (std::size_t r = 0; r < static_cast<std::size_t>(n); ++r) {
+    images.emplace_back(Rect{rects[4 * r], rects[4 * r + 1], rects[4 * r + 2], rects[4 * r + 3]});
+    counts.push_back(4 * static_cast<int>(images.back().pixels().size()));
+    displs.push_back(total);
+    total += counts.back();
+  }
+  std::vector<float> all(static_cast<std::size_t>(total) + 1);
+  std::vector<float> own(4 * mine.pixels().size() + 1);
+  std::memcpy(own.data(), mine.pixels().data(), mine.pixels().size() * sizeof(Rgba));
+  MPI_Allgatherv(own.data(), 4 * static_cast<int>(mine.pixels().size()), MPI_FLOAT, all.data(),
+                 counts.data(), displs.data(), MPI_FLOAT, MPI_COMM_WORLD);
+  for (std::size_t r = 0; r < images.size(); ++r) {
+    for (std::size_t i = 0; i < images[r].pixels().size(); ++i) {
+      const float* v = all.data() + displs[r] + 4 * i;
+      images[r].pixels()[i] = Rgba{v[0], v[1], v[2], v[3]};
+    }
+  }
+  return images;
+}
+
+// The bytes this rank must report for the frame of `options`, counted from the local images
+// (every rank's, for the swap schemes).
+std::uint64_t counted_bytes(Communicator& comm, const Options& options, FramePipeline& pipeline,
+                            const Camera& camera, const Image& local) {
+  const Rect rect =
+      camera.bounding_rect(owned_world_box(pipeline.scene().grid, pipeline.scene().owned));
+  const RegionGrid& grid = pipeline.regions();
+  const bool sparse = options.sparse;
+  if (options.composite.scheme == CompositeScheme::Direct) {
+    const std::vector<int> owner =
+        assign_regions(grid, comm.size(), options.assignment, options.seed);
+    if (!sparse) return expected_bytes(rect, grid, owner, comm.rank(), options.wire_format);
+    std::uint64_t bytes = 0;
+    for (int r = 0; r < grid.count(); ++r) {
+      if (owner[static_cast<std::size_t>(r)] == comm.rank()) continue;
+      const Rect part = intersect(intersect(local.rect(), grid.screen()), grid.rect(r));
+      bytes += message_bytes(local, part, options.wire_format, true);
+    }
+    // alltoallv sends every other rank the size of its sparse part first, 8 bytes each.
+    if (options.exchange == ExchangeMethod::Alltoallv) {
+      bytes += 8 * static_cast<std::uint64_t>(comm.size() - 1);
+    }
+    return bytes;
+  }
+  // Every rank's image and visibility position, then the count above for this rank's position.
+  const std::vector<Image> all = all_local_images(local);
+  const BlockGrid& blocks = pipeline.scene().blocks;
+  const GridInfo& g = pipeline.scene().grid;
+  const std::vector<int> position = visibility_rank(visibility_order(
+      blocks.counts,
+      clamp_eye_block(eye_slab(blocks, g, camera.ordering_eye(g.world_box())), blocks.counts)));
+  std::vector<Image> by_position(static_cast<std::size_t>(comm.size()));
+  for (std::size_t r = 0; r < by_position.size(); ++r) {
+    by_position[static_cast<std::size_t>(position[r])] = all[r];
+  }
+  const std::vector<std::uint64_t> by_sender =
+      swap_bytes(by_position, grid.screen(), options.composite, options.wire_format, sparse);
+  return by_sender[static_cast<std::size_t>(position[static_cast<std::size_t>(comm.rank())])];
+}
+
+int check_bytes(Communicator& comm, const Scene& scene, const char* layout, std::uint64_t reported,
+                std::uint64_t counted) {
+  if (reported == counted) return 0;
+  std::fprintf(stderr, "[%s, %s] rank %d reported %llu bytes sent, counted %llu\n",
+               scene.name.c_str(), layout, comm.rank(), static_cast<unsigned long long>(reported),
+               static_cast<unsigned long long>(counted));
+  return 1;
+}
+
 int run_scene(Communicator& comm, const Scene& scene) {
   int failures = 0;
   const bool root = comm.rank() == kRoot;
-  const Options options = options_of(scene.args);
+  Options options = options_of(scene.args);
   validate_for_ranks(options, comm.size());
+  // Keeps each rank's local image in the FrameResult (nothing is written: run_frames writes).
+  options.dump_local_dir = "unused";
   FramePipeline pipeline(comm, options);
   const Camera camera(pipeline.start_camera());
   const FrameResult result = pipeline.render(camera);
-
   // Bytes reported = bytes of the non-empty fragments, counted here from the rectangles.
-  const Rect rect =
-      camera.bounding_rect(owned_world_box(pipeline.scene().grid, pipeline.scene().owned));
-  const std::vector<int> owner =
-      assign_regions(pipeline.regions(), comm.size(), options.assignment, options.seed);
-  const std::uint64_t expected =
-      expected_bytes(rect, pipeline.regions(), owner, comm.rank(), options.wire_format);
-  std::uint64_t counted = expected;
-  if (options.composite.scheme != CompositeScheme::Direct) {
-    // Every rank's rect and visibility position, then the count above for this rank's position.
-    const Rect on_screen = intersect(rect, pipeline.regions().screen());
-    const std::int32_t mine[4] = {on_screen.x0, on_screen.y0, on_screen.x1, on_screen.y1};
-    const std::vector<std::byte> all = comm.allgather(std::as_bytes(std::span(mine)));
-    const BlockGrid& blocks = pipeline.scene().blocks;
-    const GridInfo& grid = pipeline.scene().grid;
-    const std::vector<int> position = visibility_rank(visibility_order(
-        blocks.counts,
-        clamp_eye_block(eye_slab(blocks, grid, camera.ordering_eye(grid.world_box())),
-                        blocks.counts)));
-    std::vector<Rect> by_position(static_cast<std::size_t>(comm.size()));
-    for (std::size_t r = 0; r < by_position.size(); ++r) {
-      std::int32_t v[4];
-      std::memcpy(v, all.data() + r * sizeof v, sizeof v);
-      by_position[static_cast<std::size_t>(position[r])] = Rect{v[0], v[1], v[2], v[3]};
-    }
-    const std::uint64_t pixel_bytes = wire_pixel_bytes(options.wire_format);
-    const std::vector<std::uint64_t> by_sender =
-        swap_bytes(by_position, pipeline.regions().screen(), options.composite, pixel_bytes);
-    counted = by_sender[static_cast<std::size_t>(position[static_cast<std::size_t>(comm.rank())])];
-  }
-  if (result.record.bytes_sent != counted) {
-    std::fprintf(stderr, "[%s] rank %d reported %llu bytes sent, counted %llu\n",
-                 scene.name.c_str(), comm.rank(),
-                 static_cast<unsigned long long>(result.record.bytes_sent),
-                 static_cast<unsigned long long>(counted));
-    ++failures;
-  }
+  failures += check_bytes(comm, scene, "dense", result.record.bytes_sent,
+                          counted_bytes(comm, options, pipeline, camera, result.local));
+
+  // The same frame with sparse fragments: bytes counted from the active pixels and their runs,
+  // and the frame bit for bit the dense one.
+  Options sparse_options = options;
+  sparse_options.sparse = true;
+  FramePipeline sparse_pipeline(comm, sparse_options);
+  const FrameResult sparse = sparse_pipeline.render(camera);
+  failures +=
+      check_bytes(comm, scene, "sparse", sparse.record.bytes_sent,
+                  counted_bytes(comm, sparse_options, sparse_pipeline, camera, sparse.local));
 
   if (root) {
+    const bool same = sparse.frame.rect() == result.frame.rect() &&
+                      std::memcmp(sparse.frame.pixels().data(), result.frame.pixels().data(),
+                                  result.frame.pixels().size() * sizeof(Rgba)) == 0;
+    if (!same) {
+      std::printf("[%s] %d ranks: the sparse frame differs from the dense one: FAILED\n",
+                  scene.name.c_str(), comm.size());
+      ++failures;
+    }
     SerialCommunicator serial;
     // The one-rank frame is direct's (radix-k's factors are for the rank count under test).
     Options one_rank = options;
@@ -219,10 +353,13 @@ int run_scene(Communicator& comm, const Scene& scene) {
     const float diff = max_difference(result.frame, reference, &wx, &wy);
     const float alpha = max_alpha(reference);
     const bool ok = diff <= scene.tolerance && alpha > 0.2f;
-    std::printf("[%s] %d ranks: max abs difference %.3g (allowed %.3g), max alpha %.3f: %s\n",
-                scene.name.c_str(), comm.size(), static_cast<double>(diff),
-                static_cast<double>(scene.tolerance), static_cast<double>(alpha),
-                ok ? "ok" : "FAILED");
+    std::printf(
+        "[%s] %d ranks: max abs difference %.3g (allowed %.3g), max alpha %.3f, "
+        "%llu bytes sent dense, %llu sparse (rank 0): %s\n",
+        scene.name.c_str(), comm.size(), static_cast<double>(diff),
+        static_cast<double>(scene.tolerance), static_cast<double>(alpha),
+        static_cast<unsigned long long>(result.record.bytes_sent),
+        static_cast<unsigned long long>(sparse.record.bytes_sent), ok ? "ok" : "FAILED");
     if (!ok) {
       ++failures;
       if (diff < 1e29f) {
@@ -303,6 +440,9 @@ int main(int argc, char** argv) {
            with({"--mode", m, "--volume", "gaussian:37x29x23", "--eye", "-1.2,1.6,2.2"}), 1e-5f});
       scenes.push_back({m + " p2p exchange, contiguous regions",
                         with({"--mode", m, "--exchange", "p2p", "--assign", "contiguous"}), 1e-5f});
+      scenes.push_back({m + " alltoallv exchange, interleaved regions",
+                        with({"--mode", m, "--exchange", "alltoallv", "--assign", "interleaved"}),
+                        1e-5f});
     }
     // Shaded dvr lights each sample from the same global voxel reads whichever block takes it.
     scenes.push_back(

@@ -110,6 +110,9 @@ class FramePipeline {
   // phase's counts and the gather of the parts.
   void swap_and_gather(const Camera& camera, const LocalImage& local, FrameResult& result);
   std::vector<int> visibility_ranks(const Camera& camera) const;
+  FragmentEncoding encoding() const {
+    return options_.sparse ? FragmentEncoding::Sparse : FragmentEncoding::Dense;
+  }
   // The gather phase around `gather_frame` (collective): its bytes, time and, with
   // --emulate-network, the hold for the routed time of its bytes to the root.
   Image timed_gather(RankFrameRecord& rec, const std::function<Image()>& gather_frame);

@@ -27,6 +27,7 @@ struct RankFrameRecord {
   std::uint64_t bytes_sent = 0;     // redistribution, to other ranks
   std::uint64_t messages_sent = 0;  // redistribution, to other ranks
   std::uint64_t pixels_sent = 0;
+  std::uint64_t active_px_sent = 0;  // of pixels_sent, those sparse fragments carry (dense: all)
   std::uint64_t fragments_sent = 0;
   std::uint64_t bytes_kept_local = 0;
   std::uint64_t local_image_px = 0;  // area of the bounding rectangle
@@ -73,7 +74,8 @@ struct FrameReport {
   Spread cpu_s[kPhaseCount];
   Spread wall_s[kPhaseCount];
   double frame_wall_s = 0.0;  // max over ranks
-  std::uint64_t bytes_sent = 0, messages_sent = 0, pixels_sent = 0, fragments_sent = 0;
+  std::uint64_t bytes_sent = 0, messages_sent = 0, pixels_sent = 0, active_px_sent = 0,
+                fragments_sent = 0;
   std::uint64_t bytes_kept_local = 0, local_image_px = 0, rays = 0, rays_cast = 0, samples = 0;
   std::uint64_t shadings = 0, interpolated_px = 0, packed_px = 0, unpacked_px = 0, over_px = 0,
                 gather_packed_px = 0;

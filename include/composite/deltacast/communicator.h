@@ -40,10 +40,14 @@ struct SendBuffer {
   std::span<const std::byte> bytes;
 };
 
-// One expected message of exchange(): exactly `bytes` bytes from rank `source`.
+// One expected message of exchange(): exactly `bytes` bytes from rank `source`, or with
+// `at_most` any size up to `bytes` (a sparse message, whose size only the sender knows: the
+// receive is posted with room for `bytes` and the buffer returned has the size that arrived, as
+// MPI_Get_count gives it; no probe and no extra message).
 struct ReceiveSpec {
   int source = 0;
   std::size_t bytes = 0;
+  bool at_most = false;
 };
 
 class Communicator {
@@ -107,7 +111,8 @@ class Communicator {
                                    std::span<const std::size_t> recv_counts);
 
   // Non-blocking point-to-point round: posts every receive and send, then waits for all. Each
-  // ReceiveSpec must be matched by exactly one SendBuffer of that size on the source; several
+  // ReceiveSpec must be matched by exactly one SendBuffer of that size (at most that size, with
+  // at_most) on the source; several
   // messages between the same pair are matched in the order they are listed (MPI's
   // non-overtaking rule). Returns one buffer per ReceiveSpec, in the order given.
   std::vector<std::vector<std::byte>> exchange(std::span<const SendBuffer> sends,

@@ -28,12 +28,13 @@ std::string_view to_string(ExchangeMethod method);
 
 // What one rank's redistribution moved. Only the fragments count here, not the small allgather of
 // rectangles that precedes them; bytes are wire bytes in the exchange's pixel format (32-byte
-// header + wire_pixel_bytes(format) per pixel, wire_format.h).
+// header + wire_pixel_bytes(format) per pixel, wire_format.h; sparse: the runs and active pixels).
 struct ExchangeStats {
   std::uint64_t bytes_sent = 0;        // to other ranks, read from the communicator's counters
   std::uint64_t messages_sent = 0;     // to other ranks, ditto
   std::uint64_t bytes_kept_local = 0;  // wire size of the fragments for this rank's own regions
   std::uint64_t pixels_sent = 0;       // pixels in the fragments sent to other ranks (packed)
+  std::uint64_t active_px_sent = 0;    // of those, the ones a sparse fragment carries (dense: all)
   std::uint64_t pixels_received = 0;   // pixels in the fragments from other ranks (unpacked)
   std::uint64_t fragments_sent = 0;
   std::vector<std::uint64_t> bytes_to;  // bytes to each destination rank (size() entries; own = 0)
@@ -50,9 +51,17 @@ struct ExchangeStats {
 // Pixels travel in `format` (every rank must pass the same one) and come back as float32 holding
 // exactly wire_rounded(pixel, format). The fragments a rank keeps for its own regions are rounded
 // the same way, so the composited frame does not depend on which rank owns which region.
+//
+// With `encoding` Sparse (every rank passes the same) each fragment carries only its active
+// pixels (wire_format.h); the fragments and the frame are bit for bit the dense ones. The same
+// messages go to the same ranks; only their sizes change, which receivers do not know: p2p posts
+// each receive with room for the dense-plus-runs bound and reads the size that arrived (no extra
+// message), alltoallv first exchanges the parts' sizes (one 8-byte message to every other rank,
+// counted in bytes_sent and messages_sent). bytes_kept_local stays the dense size.
 std::vector<Fragment> redistribute(Communicator& comm, const LocalImage& mine,
                                    const RegionGrid& grid, const std::vector<int>& owner,
                                    ExchangeMethod method, ExchangeStats* stats,
-                                   WirePixelFormat format = WirePixelFormat::Float32);
+                                   WirePixelFormat format = WirePixelFormat::Float32,
+                                   FragmentEncoding encoding = FragmentEncoding::Dense);
 
 }  // namespace deltacast

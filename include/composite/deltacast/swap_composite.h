@@ -10,8 +10,8 @@
 // other member the pixels of its content rectangle inside that member's piece, and composites the
 // pieces it receives with its own in visibility order. Content rectangles (the bounding rectangle
 // of what a rank holds, starting from its local image's rect) are known to every rank from one
-// allgather of the local rects, so every receive has its exact size in advance and an empty piece
-// is not sent at all.
+// allgather of the local rects, so every receive has its exact size (dense) or a bound on it
+// (sparse) in advance and a piece outside every content rectangle is not sent at all.
 //
 // radix-k:K1,...,Kr (product n): round i groups the ranks whose positions differ only in the i-th
 // digit of the mixed-radix number with digits K1, K2, ... (the first round neighbours, the next
@@ -71,6 +71,7 @@ struct SwapRound {
   std::uint64_t bytes_sent = 0;
   std::uint64_t messages_sent = 0;
   std::uint64_t pixels_sent = 0;
+  std::uint64_t active_px_sent = 0;  // of pixels_sent, those the sparse messages carry (dense: all)
   std::uint64_t pixels_received = 0;
   std::vector<std::uint64_t> bytes_to;
 };
@@ -79,7 +80,8 @@ struct SwapStats {
   std::vector<SwapRound> rounds;  // swap_round_count() entries, the same on every rank
   std::uint64_t over_px = 0;      // over() calls: one per pixel of every piece merged
   // Sums over the rounds.
-  std::uint64_t bytes_sent = 0, messages_sent = 0, pixels_sent = 0, pixels_received = 0;
+  std::uint64_t bytes_sent = 0, messages_sent = 0, pixels_sent = 0, active_px_sent = 0,
+                pixels_received = 0;
   std::vector<std::uint64_t> bytes_to;
 };
 
@@ -93,9 +95,13 @@ struct SwapResult {
 // front-to-back position of block b (every rank passes the same table, one entry per rank's
 // block). Pixels travel in `format` and the local image is rounded to it first, so the frame does
 // not depend on which rank keeps which pixels. `stats` may be null.
+// With `encoding` Sparse each piece carries only its active pixels (wire_format.h): the same
+// messages between the same ranks, each received into room for its bound and read at the size
+// that arrived (no extra message); the result is bit for bit the dense one.
 SwapResult swap_composite(Communicator& comm, const LocalImage& mine, const Rect& screen,
                           const std::vector<int>& visibility_rank, const CompositeChoice& choice,
-                          WirePixelFormat format, SwapStats* stats);
+                          WirePixelFormat format, SwapStats* stats,
+                          FragmentEncoding encoding = FragmentEncoding::Dense);
 
 // Collective. Every rank passes its SwapResult; returns the frame (rect `screen`) at `root`, an
 // empty Image elsewhere. Each part travels as one fragment in `format`; the root checks it
