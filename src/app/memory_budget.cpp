@@ -159,6 +159,54 @@ std::string memory_text(std::uint64_t bytes) {
   return text;
 }
 
+namespace {
+
+// Bytes a receive buffer takes per pixel: the wire format's, or with --sparse the sparse bound's
+// (a run pair per two pixels at most).
+std::uint64_t receive_px_bytes(const Options& o) {
+  return wire_pixel_bytes(o.wire_format) + (o.sparse ? 4 : 0);
+}
+
+// The largest round of --composite binary-swap or radix-k on one rank: what it holds going in,
+// the pieces it packs, receives (buffers at their bound) and decodes, and what it merges into.
+// The first round's part is the screen, and a fold round's receiver takes a whole local image
+// (the largest of any block, since the visibility order picks the partner); a later round's part
+// is the screen over the factors so far, its pieces an n-th of that each.
+std::uint64_t swap_round_bytes(const Options& o, int ranks, std::uint64_t own_px,
+                               std::uint64_t max_px, std::uint64_t screen_px) {
+  const CompositeChoice c = resolved_composite(o.composite, ranks);
+  std::vector<std::uint64_t> factors;
+  bool fold = false;
+  if (c.scheme == CompositeScheme::BinarySwap) {
+    int m = 1;
+    while (m <= ranks / 2) m *= 2;
+    fold = m < ranks;
+    for (int k = m; k > 1; k /= 2) factors.push_back(2);
+  } else {
+    for (int k : c.factors) factors.push_back(static_cast<std::uint64_t>(k));
+  }
+  const std::uint64_t wire = wire_pixel_bytes(o.wire_format), in = receive_px_bytes(o);
+  // The fold: own image packed (sender) or the partner's received, decoded and merged.
+  std::uint64_t worst = fold ? own_px * wire + max_px * (in + kRgbaBytes) +
+                                   std::min(screen_px, own_px + max_px) * kRgbaBytes
+                             : 0;
+  std::uint64_t held = fold ? std::min(screen_px, own_px + max_px) : own_px;
+  std::uint64_t part = screen_px;
+  for (std::uint64_t k : factors) {
+    const std::uint64_t piece = (part + k - 1) / k;
+    const std::uint64_t others = (k - 1) * std::min(piece, max_px);
+    const std::uint64_t round = held * kRgbaBytes + std::min(held, part) * wire +  // hold, pack
+                                others * (in + kRgbaBytes) + piece * kRgbaBytes;   // take, merge
+    worst = std::max(worst, round);
+    held = piece;
+    part = piece;
+  }
+  // The part gathered to rank 0, packed.
+  return std::max(worst, held * (kRgbaBytes + wire));
+}
+
+}  // namespace
+
 MemoryNeed estimate_rank_memory(const Options& o, int rank, int ranks) {
   MemoryNeed need;
   const BlockGrid blocks =
@@ -171,7 +219,7 @@ MemoryNeed estimate_rank_memory(const Options& o, int rank, int ranks) {
   // owners receive, spread over them by the region assignment), over the run's cameras.
   const CameraSpec start = resolve_camera(o, o.grid);
   const int cameras = std::min(o.frames, kCamerasSampled);
-  std::uint64_t own_px = 0, all_px = 0;
+  std::uint64_t own_px = 0, all_px = 0, max_px = 0;
   for (int i = 0; i < cameras; ++i) {
     const int frame =
         cameras == o.frames
@@ -189,6 +237,7 @@ MemoryNeed estimate_rank_memory(const Options& o, int rank, int ranks) {
       const std::uint64_t px =
           u64(camera.bounding_rect(owned_world_box(o.grid, blocks.owned(b))).area());
       sum += px;
+      max_px = std::max(max_px, px);
       if (b == rank) own_px = std::max(own_px, px);
     }
     all_px = std::max(all_px, sum);
@@ -196,9 +245,15 @@ MemoryNeed estimate_rank_memory(const Options& o, int rank, int ranks) {
   const std::uint64_t screen_px = u64(std::int64_t{o.camera.width_px} * o.camera.height_px);
   const std::uint64_t wire = wire_pixel_bytes(o.wire_format);
   const std::uint64_t received_px = all_px / static_cast<std::uint64_t>(ranks);
-  std::uint64_t images = own_px * (kRgbaBytes + kMaskBytesPx + wire) +  // render and pack
-                         received_px * (wire + kRgbaBytes) +            // receive and decode
-                         screen_px / static_cast<std::uint64_t>(ranks) * kRgbaBytes;  // composite
+  std::uint64_t images = 0;
+  if (o.composite.scheme == CompositeScheme::Direct) {
+    images = own_px * (kRgbaBytes + kMaskBytesPx + wire) +                // render and pack
+             received_px * (receive_px_bytes(o) + kRgbaBytes) +           // receive and decode
+             screen_px / static_cast<std::uint64_t>(ranks) * kRgbaBytes;  // composite
+  } else {
+    images = own_px * (kRgbaBytes + kMaskBytesPx) +
+             swap_round_bytes(o, ranks, own_px, max_px, screen_px);
+  }
   if (!o.dump_local_dir.empty()) images += own_px * 8;  // the local EXR's half copy
   if (rank == kRoot && !o.redistribution_only) {
     images += screen_px * (kRgbaBytes + wire);  // the gathered frame and its wire buffer

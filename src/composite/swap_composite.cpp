@@ -236,7 +236,8 @@ Rect swap_part(const Rect& screen, const CompositeChoice& choice, int ranks, int
 
 SwapResult swap_composite(Communicator& comm, const LocalImage& mine, const Rect& screen,
                           const std::vector<int>& visibility_rank, const CompositeChoice& choice,
-                          WirePixelFormat format, SwapStats* stats, FragmentEncoding encoding) {
+                          WirePixelFormat format, SwapStats* stats, FragmentEncoding encoding,
+                          const std::function<void(const SwapRound&)>& after_merge) {
   const int n = comm.size();
   const auto ranks = static_cast<std::size_t>(n);
   DELTACAST_CHECK_EQ(visibility_rank.size(), ranks);
@@ -338,6 +339,7 @@ SwapResult swap_composite(Communicator& comm, const LocalImage& mine, const Rect
     }
 
     if (!step.members.empty()) {
+      const PhaseClock merge_clock(comm);
       // The pieces of this rank's part, front to back: its own from `held`, the others received.
       std::vector<Image> theirs(step.members.size());
       for (std::size_t i = 0; i < receives.size(); ++i) {
@@ -357,7 +359,7 @@ SwapResult swap_composite(Communicator& comm, const LocalImage& mine, const Rect
         if (t != step.me) round.pixels_sent += static_cast<std::uint64_t>(step.send[t].area());
         const Rect& r = step.receive[t];  // this rank's own for t == me
         const Image& source = t == step.me ? held : theirs[t];
-        local.over_px += static_cast<std::uint64_t>(r.area());
+        round.over_px += static_cast<std::uint64_t>(r.area());
         for (int y = r.y0; y < r.y1; ++y) {
           for (int x = r.x0; x < r.x1; ++x) {
             Rgba& p = merged.at(x, y);
@@ -366,8 +368,14 @@ SwapResult swap_composite(Communicator& comm, const LocalImage& mine, const Rect
         }
       }
       held = std::move(merged);
+      round.merge = merge_clock.elapsed();
+      if (after_merge) after_merge(round);
+      round.merge.wall_s = merge_clock.elapsed().wall_s;
     }
     content = std::move(next_content);
+    local.over_px += round.over_px;
+    local.merge.cpu_s += round.merge.cpu_s;
+    local.merge.wall_s += round.merge.wall_s;
     local.bytes_sent += round.bytes_sent;
     local.messages_sent += round.messages_sent;
     local.pixels_sent += round.pixels_sent;

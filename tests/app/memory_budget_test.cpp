@@ -3,9 +3,12 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <string>
 
 #include "deltacast/block_decomposition.h"
+#include "deltacast/camera.h"
+#include "deltacast/frame_loop.h"
 #include "deltacast/memory_budget.h"
 #include "deltacast/options.h"
 #include "deltacast/ray_caster.h"
@@ -43,6 +46,33 @@ TEST(MemoryBudget, ImagesGrowWithThePixelsAndTheRootHoldsTheFrame) {
   EXPECT_GE(b.image_bytes, 1024u * 1024u * 16u);
   EXPECT_LT(estimate_rank_memory(large, 1, 2).image_bytes,
             estimate_rank_memory(large, 0, 2).image_bytes);
+}
+
+TEST(MemoryBudget, SwapFoldRoundTakesAWholeLocalImage) {
+  // At 3 ranks binary swap folds one rank's whole image into another's first; a non-root rank's
+  // estimate then holds at least the largest local image received (16 bytes a pixel on the
+  // float32 wire, 16 decoded) beside its own, and sparse receive buffers are larger.
+  Options o = options_for(64, 512, 512);
+  const Camera camera(resolve_camera(o, o.grid));
+  const BlockGrid blocks = make_block_grid(o.dims, default_block_counts(o.dims, 3));
+  std::uint64_t largest = 0;
+  for (int b = 0; b < 3; ++b) {
+    largest = std::max(largest,
+                       static_cast<std::uint64_t>(
+                           camera.bounding_rect(owned_world_box(o.grid, blocks.owned(b))).area()));
+  }
+  ASSERT_GT(largest, 10000u);
+  const std::uint64_t direct = estimate_rank_memory(o, 1, 3).image_bytes;
+  o.composite = parse_composite_choice("binary-swap");
+  const std::uint64_t swap = estimate_rank_memory(o, 1, 3).image_bytes;
+  EXPECT_GE(swap, largest * 32);
+  EXPECT_GT(swap, direct);
+  o.sparse = true;
+  EXPECT_GT(estimate_rank_memory(o, 1, 3).image_bytes, swap);
+  // Radix-k's one round of 3 takes two pieces of a third of the screen at most.
+  o.sparse = false;
+  o.composite = parse_composite_choice("radix-k");
+  EXPECT_LE(estimate_rank_memory(o, 1, 3).image_bytes, swap + 2 * 512u * 512u / 3 * 32);
 }
 
 TEST(MemoryBudget, TextRoundsToTheLargestUnit) {

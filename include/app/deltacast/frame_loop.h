@@ -106,8 +106,9 @@ class FramePipeline {
   // `seconds` is the sum over `rounds` of the routed prediction for each round's bytes_to of every
   // rank (collective; every rank passes the same number of rounds).
   void hold_for_network(const std::vector<std::vector<std::uint64_t>>& rounds, double start_wall_s);
-  // --composite binary-swap or radix-k: the rounds (timed as the redistribution), the composite
-  // phase's counts and the gather of the parts.
+  // --composite binary-swap or radix-k: the rounds (their time less their merges' is the
+  // redistribution phase; the merges' time and counts are the composite phase's) and the gather
+  // of the parts.
   void swap_and_gather(const Camera& camera, const LocalImage& local, FrameResult& result);
   std::vector<int> visibility_ranks(const Camera& camera) const;
   FragmentEncoding encoding() const {

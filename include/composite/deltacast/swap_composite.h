@@ -23,12 +23,14 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "deltacast/communicator.h"
 #include "deltacast/image.h"
+#include "deltacast/timers.h"
 #include "deltacast/wire_format.h"
 
 namespace deltacast {
@@ -68,6 +70,8 @@ Rect swap_part(const Rect& screen, const CompositeChoice& choice, int ranks, int
 // What one rank moved in one round. Bytes and messages are read from the communicator's
 // counters; bytes_to has size() entries.
 struct SwapRound {
+  std::uint64_t over_px = 0;  // over() calls of this round's merge
+  PhaseTime merge;            // decoding the pieces received and compositing them (and after_merge)
   std::uint64_t bytes_sent = 0;
   std::uint64_t messages_sent = 0;
   std::uint64_t pixels_sent = 0;
@@ -79,6 +83,7 @@ struct SwapRound {
 struct SwapStats {
   std::vector<SwapRound> rounds;  // swap_round_count() entries, the same on every rank
   std::uint64_t over_px = 0;      // over() calls: one per pixel of every piece merged
+  PhaseTime merge;                // the rounds' merges, summed: the rest of their time is network
   // Sums over the rounds.
   std::uint64_t bytes_sent = 0, messages_sent = 0, pixels_sent = 0, active_px_sent = 0,
                 pixels_received = 0;
@@ -98,10 +103,14 @@ struct SwapResult {
 // With `encoding` Sparse each piece carries only its active pixels (wire_format.h): the same
 // messages between the same ranks, each received into room for its bound and read at the size
 // that arrived (no extra message); the result is bit for bit the dense one.
+// `after_merge`, when given, is called after each round in which this rank merged, with that
+// round's counts and its merge's time so far (the frame loop injects the node's compute for the
+// merge there under SMPI, between the rounds where it happens); its own time is the merge's too.
 SwapResult swap_composite(Communicator& comm, const LocalImage& mine, const Rect& screen,
                           const std::vector<int>& visibility_rank, const CompositeChoice& choice,
                           WirePixelFormat format, SwapStats* stats,
-                          FragmentEncoding encoding = FragmentEncoding::Dense);
+                          FragmentEncoding encoding = FragmentEncoding::Dense,
+                          const std::function<void(const SwapRound&)>& after_merge = {});
 
 // Collective. Every rank passes its SwapResult; returns the frame (rect `screen`) at `root`, an
 // empty Image elsewhere. Each part travels as one fragment in `format`; the root checks it
