@@ -324,7 +324,7 @@ void FramePipeline::swap_and_gather(const Camera& camera, const LocalImage& loca
   }
   result.frame = timed_gather(rec, [&] {
     return gather_swap_parts(comm_, regions_.screen(), options_.composite, swapped, kRoot,
-                             options_.wire_format);
+                             options_.wire_format, encoding());
   });
 }
 
@@ -427,7 +427,7 @@ FrameResult FramePipeline::render(const Camera& camera) {
       end_compute_phase(comm_, clock, 0.0, true, options_.node, Phase::Composite, rec);
     }
     result.frame = timed_gather(rec, [&] {
-      return gather(comm_, regions_, owner_, composited, kRoot, options_.wire_format);
+      return gather(comm_, regions_, owner_, composited, kRoot, options_.wire_format, encoding());
     });
   }
   rec.frame_wall_s = frame_clock.elapsed().wall_s;

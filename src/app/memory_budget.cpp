@@ -256,7 +256,7 @@ MemoryNeed estimate_rank_memory(const Options& o, int rank, int ranks) {
   }
   if (!o.dump_local_dir.empty()) images += own_px * 8;  // the local EXR's half copy
   if (rank == kRoot && !o.redistribution_only) {
-    images += screen_px * (kRgbaBytes + wire);  // the gathered frame and its wire buffer
+    images += screen_px * (kRgbaBytes + receive_px_bytes(o));  // the frame and its wire buffer
     if (!o.no_output && o.exr_type == ExrPixelType::Half) images += screen_px * 8;
     if (!o.no_output && !o.png.empty()) images += screen_px * 3;
   }

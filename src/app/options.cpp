@@ -322,10 +322,11 @@ ParseResult parse_options(int argc, const char* const* argv) {
                  "multiplying to the rank count; without them chosen as IceT does, 8 where it can)")
       ->capture_default_str();
   std::string sparse = "off";
-  app.add_option("--sparse", sparse,
-                 "active-pixel encoding of the fragments and swap messages: on (only the pixels "
-                 "that are not empty on the wire, with the runs of empty and active ones, as "
-                 "IceT's) | off (every pixel of each rectangle)")
+  app.add_option(
+         "--sparse", sparse,
+         "active-pixel encoding of the fragments, swap messages and gather: on (only the pixels "
+         "that are not empty on the wire, with the runs of empty and active ones, as "
+         "IceT's) | off (every pixel of each rectangle)")
       ->capture_default_str();
   std::string wire = "float32";
   app.add_option("--wire", wire,

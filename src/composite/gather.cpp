@@ -5,8 +5,42 @@
 #include "deltacast/wire_format.h"
 
 namespace deltacast {
+
+std::vector<std::byte> gather_parts(Communicator& comm, std::span<const std::byte> mine,
+                                    const std::vector<std::size_t>& sizes_at_root, int root,
+                                    bool at_most) {
+  if (!at_most) return comm.gatherv(mine, sizes_at_root, root);
+  const bool is_root = comm.rank() == root;
+  std::vector<SendBuffer> sends;
+  std::vector<ReceiveSpec> receives;
+  if (is_root) {
+    DELTACAST_CHECK_EQ(sizes_at_root.size(), static_cast<std::size_t>(comm.size()));
+    for (int r = 0; r < comm.size(); ++r) {
+      const std::size_t bound = sizes_at_root[static_cast<std::size_t>(r)];
+      if (r != root && bound > 0) receives.push_back(ReceiveSpec{r, bound, true});
+    }
+  } else if (!mine.empty()) {
+    sends.push_back(SendBuffer{root, mine});
+  }
+  const std::vector<std::vector<std::byte>> got = comm.exchange(sends, receives);
+  if (!is_root) return {};
+  std::vector<std::byte> all;
+  std::size_t next = 0;
+  for (int r = 0; r < comm.size(); ++r) {
+    if (r == root) {
+      DELTACAST_CHECK_LE(mine.size(), sizes_at_root[static_cast<std::size_t>(r)]);
+      all.insert(all.end(), mine.begin(), mine.end());
+    } else if (next < receives.size() && receives[next].source == r) {
+      all.insert(all.end(), got[next].begin(), got[next].end());
+      ++next;
+    }
+  }
+  return all;
+}
+
 Image gather(Communicator& comm, const RegionGrid& grid, const std::vector<int>& owner,
-             const std::vector<Image>& my_region_images, int root, WirePixelFormat format) {
+             const std::vector<Image>& my_region_images, int root, WirePixelFormat format,
+             FragmentEncoding encoding) {
   DELTACAST_CHECK_EQ(owner.size(), static_cast<std::size_t>(grid.count()));
   const std::vector<int> mine = regions_of(owner, comm.rank());
   DELTACAST_CHECK_EQ(my_region_images.size(), mine.size());
@@ -15,7 +49,7 @@ Image gather(Communicator& comm, const RegionGrid& grid, const std::vector<int>&
   for (std::size_t i = 0; i < mine.size(); ++i) {
     const Rect r = grid.rect(mine[i]);
     DELTACAST_CHECK(my_region_images[i].rect() == r);
-    append_fragment(bytes, kCompositedBlock, mine[i], my_region_images[i], r, format);
+    append_fragment(bytes, kCompositedBlock, mine[i], my_region_images[i], r, format, encoding);
   }
 
   std::vector<std::size_t> counts;
@@ -24,10 +58,12 @@ Image gather(Communicator& comm, const RegionGrid& grid, const std::vector<int>&
     for (int region = 0; region < grid.count(); ++region) {
       const int o = owner[static_cast<std::size_t>(region)];
       DELTACAST_CHECK(o >= 0 && o < comm.size());
-      counts[static_cast<std::size_t>(o)] += fragment_wire_bytes(grid.rect(region), format);
+      counts[static_cast<std::size_t>(o)] +=
+          fragment_max_bytes(grid.rect(region), format, encoding);
     }
   }
-  const std::vector<std::byte> all = comm.gatherv(bytes, counts, root);
+  const std::vector<std::byte> all =
+      gather_parts(comm, bytes, counts, root, encoding == FragmentEncoding::Sparse);
   if (comm.rank() != root) return Image{};
 
   // Parts arrive in rank order, each rank's regions ascending: the same walk as regions_of.

@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include "deltacast/gather.h"
+
 namespace deltacast {
 namespace {
 
@@ -399,7 +401,8 @@ SwapResult swap_composite(Communicator& comm, const LocalImage& mine, const Rect
 }
 
 Image gather_swap_parts(Communicator& comm, const Rect& screen, const CompositeChoice& choice,
-                        const SwapResult& mine, int root, WirePixelFormat format) {
+                        const SwapResult& mine, int root, WirePixelFormat format,
+                        FragmentEncoding encoding) {
   const int n = comm.size();
   DELTACAST_CHECK_EQ(mine.positions.size(), static_cast<std::size_t>(n));
   const std::vector<Rect> parts = final_parts(screen, schedule(choice, n), n);
@@ -407,16 +410,17 @@ Image gather_swap_parts(Communicator& comm, const Rect& screen, const CompositeC
   DELTACAST_CHECK(mine.part.rect() == parts[static_cast<std::size_t>(me)]);
   std::vector<std::byte> bytes;
   if (!mine.part.empty()) {
-    append_fragment(bytes, kCompositedBlock, me, mine.part, mine.part.rect(), format);
+    append_fragment(bytes, kCompositedBlock, me, mine.part, mine.part.rect(), format, encoding);
   }
   std::vector<std::size_t> counts;
   if (comm.rank() == root) {
     for (int position : mine.positions) {
       const Rect& part = parts[static_cast<std::size_t>(position)];
-      counts.push_back(part.empty() ? 0 : fragment_wire_bytes(part, format));
+      counts.push_back(part.empty() ? 0 : fragment_max_bytes(part, format, encoding));
     }
   }
-  const std::vector<std::byte> all = comm.gatherv(bytes, counts, root);
+  const std::vector<std::byte> all =
+      gather_parts(comm, bytes, counts, root, encoding == FragmentEncoding::Sparse);
   if (comm.rank() != root) return Image{};
 
   Image frame(screen);

@@ -243,6 +243,28 @@ void check_sparse(Communicator& comm, const Case& c, WirePixelFormat format, Ver
     v.expect(stats.pixels_sent == dense_stats.pixels_sent, what + ": pixels sent");
     v.expect(stats.bytes_kept_local == dense_stats.bytes_kept_local, what + ": bytes kept local");
   }
+  // The gather of the composited regions, sparse: the dense frame bit for bit, and from a non-root
+  // rank the bytes counted from its regions' pixels.
+  const std::vector<Image> regions =
+      composite(dense, regions_of(owner, me), grid, synthetic_visibility_rank(n, c.seed), nullptr);
+  std::uint64_t gather_expected = 0;
+  for (const Image& region : regions) {
+    gather_expected += counted_sparse_bytes(region, region.rect(), format);
+  }
+  const Image dense_frame = gather(comm, grid, owner, regions, 0, format);
+  const std::uint64_t before = comm.counters().bytes_sent;
+  const Image sparse_frame =
+      gather(comm, grid, owner, regions, 0, format, FragmentEncoding::Sparse);
+  const std::uint64_t gather_sent = comm.counters().bytes_sent - before;
+  v.expect(gather_sent == (me == 0 ? 0 : gather_expected),
+           c.name() + " sparse gather: bytes sent " + std::to_string(gather_sent) + " vs counted " +
+               std::to_string(gather_expected));
+  if (me == 0) {
+    v.expect(sparse_frame.rect() == dense_frame.rect() &&
+                 std::memcmp(sparse_frame.pixels().data(), dense_frame.pixels().data(),
+                             dense_frame.pixels().size() * sizeof(Rgba)) == 0,
+             c.name() + " sparse gather: frame differs from the dense one");
+  }
   // The holes must matter: a fair share of the pixels sent are empty, and with regions of 16 px
   // and more (runs long enough to pay for their pairs) sparse sends less than dense.
   if (sent_px >= 100) {

@@ -66,7 +66,8 @@ struct Options {
   ExchangeMethod exchange = ExchangeMethod::PointToPoint;  // measured faster, docs/ARCHITECTURE.md
   WirePixelFormat wire_format = WirePixelFormat::Float32;
   CompositeChoice composite;  // --composite, direct by default
-  bool sparse = false;        // --sparse: fragments and swap messages carry active pixels only
+  bool sparse =
+      false;  // --sparse: fragments, swap messages and the gather carry active pixels only
   bool redistribution_only = false;
   // Virtual Delta
   std::string mesh_text = "auto";

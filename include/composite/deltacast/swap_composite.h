@@ -113,9 +113,11 @@ SwapResult swap_composite(Communicator& comm, const LocalImage& mine, const Rect
                           const std::function<void(const SwapRound&)>& after_merge = {});
 
 // Collective. Every rank passes its SwapResult; returns the frame (rect `screen`) at `root`, an
-// empty Image elsewhere. Each part travels as one fragment in `format`; the root checks it
-// received exactly the parts swap_part() gives (InternalError otherwise).
+// empty Image elsewhere. Each part travels as one fragment in `format` and `encoding` (gather.h's
+// gather_parts); the root checks it received exactly the parts swap_part() gives (InternalError
+// otherwise).
 Image gather_swap_parts(Communicator& comm, const Rect& screen, const CompositeChoice& choice,
-                        const SwapResult& mine, int root, WirePixelFormat format);
+                        const SwapResult& mine, int root, WirePixelFormat format,
+                        FragmentEncoding encoding = FragmentEncoding::Dense);
 
 }  // namespace deltacast
