@@ -67,6 +67,18 @@ def run_simulated(delta: Path, ranks: int, args: list, timeout_s: float = 3600.0
         return json.loads(report.read_text()), real_s
 
 
+def add_run_arguments(ap) -> None:
+    """The options every driver that runs both here and on the simulated Delta takes: the
+    binaries, which of the two runs to skip, and the output folder."""
+    ap.add_argument("--deltacast", type=Path, default=default_binary())
+    ap.add_argument("--delta", type=Path, default=default_delta(),
+                    help="the simulated Delta's launcher (scripts/delta.sh, which builds it once)")
+    ap.add_argument("--no-simulated", action="store_true", help="skip the simulated Delta (SMPI)")
+    ap.add_argument("--no-host", action="store_true", help="skip the mpirun runs on this machine")
+    ap.add_argument("--out", type=Path, default=None,
+                    help="folder for the table, CSV and plot (results/; results/quick/ with --quick)")
+
+
 def mean(values):
     values = list(values)
     return sum(values) / len(values) if values else 0.0

@@ -110,13 +110,7 @@ def run_cell(args, n: int, size: int, region: str):
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="ranks up to 64 only (a few minutes)")
-    ap.add_argument("--deltacast", type=Path, default=dr.default_binary())
-    ap.add_argument("--delta", type=Path, default=dr.default_delta(),
-                    help="the simulated Delta's launcher (scripts/delta.sh, which builds it once)")
-    ap.add_argument("--no-simulated", action="store_true", help="skip the simulated Delta (SMPI)")
-    ap.add_argument("--no-host", action="store_true", help="skip the mpirun runs on this machine")
-    ap.add_argument("--out", type=Path, default=None,
-                    help="folder for the table, CSV and plot (results/; results/quick/ with --quick)")
+    dr.add_run_arguments(ap)
     ap.add_argument("--frames", type=int, default=4)
     ap.add_argument("--images", default="128,256,512")
     ap.add_argument("--ranks", default=None, help="comma-separated rank counts")
