@@ -281,6 +281,7 @@ void FramePipeline::swap_and_gather(const Camera& camera, const LocalImage& loca
     RankFrameRecord merge;
     merge.unpacked_px = round.pixels_received;
     merge.over_px = round.over_px;
+    merge.gather_packed_px = round.pixels_sent;  // the round's pieces packed, priced as packing
     merge.phase[static_cast<int>(Phase::Composite)] = round.merge;
     const double s = charged_compute_s(options_.node, Phase::Composite, merge);
     comm_.simulate_compute(s);
@@ -310,15 +311,19 @@ void FramePipeline::swap_and_gather(const Camera& camera, const LocalImage& loca
   result.bytes_to = ss.bytes_to;
   if (options_.redistribution_only) return;
   {
-    // The composite phase: the rounds' merges (time and counts) and the gather's packing; what the
-    // node model charges beyond the merges' injected share is injected here.
+    // The composite phase: the rounds' merges (time and counts), their packing and the gather's;
+    // what the node model charges beyond the rounds' injected share is injected here.
     const PhaseClock clock(comm_);
     const auto c = static_cast<int>(Phase::Composite);
     rec.over_px = ss.over_px;
     rec.gather_packed_px = static_cast<std::uint64_t>(swapped.part.rect().area());
     rec.phase[c] = clock.elapsed();
     rec.phase[c].cpu_s += ss.merge.cpu_s;
-    rec.charged_s[c] = charged_compute_s(options_.node, Phase::Composite, rec);
+    // With a cost model the rounds' packing too (a measured node's is in the rounds' CPU time).
+    RankFrameRecord packing;
+    packing.gather_packed_px = ss.pixels_sent;
+    rec.charged_s[c] = charged_compute_s(options_.node, Phase::Composite, rec) +
+                       charged_compute_s(options_.node, Phase::Composite, packing);
     comm_.simulate_compute(std::max(0.0, rec.charged_s[c] - injected_s));
     rec.phase[c].wall_s = clock.elapsed().wall_s + ss.merge.wall_s;
   }
@@ -370,7 +375,11 @@ FrameResult FramePipeline::render(const Camera& camera) {
     rec.samples = render_stats.samples;
     rec.shadings = render_stats.shadings;
     rec.interpolated_px = render_stats.interpolated_px;
-    rec.packed_px = pixels_to_send(local.image.rect(), regions_, owner_, comm_.rank());
+    // Direct send packs its fragments with the render (charged there); the swap schemes pack in
+    // their rounds, charged with the merges (swap_and_gather).
+    rec.packed_px = options_.composite.scheme == CompositeScheme::Direct
+                        ? pixels_to_send(local.image.rect(), regions_, owner_, comm_.rank())
+                        : 0;
     // The render threads' CPU time besides this thread's (--threads > 1). The Sec. 5 test program
     // times the redistribution alone: its bounding rectangle is not simulated as computation.
     end_compute_phase(comm_, clock, render_stats.worker_cpu_s, !options_.redistribution_only,
