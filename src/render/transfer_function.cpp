@@ -171,14 +171,19 @@ StepTable::StepTable(const TransferFunction& tf, float step_world, float unit_di
 bool StepTable::transparent_over(float lo, float hi) const {
   if (!(lo <= hi) || table_.empty()) return false;
   // lookup's position in the table is monotone in the value, so the entries read for values in
-  // [lo, hi] lie between the lower entry at lo and the upper entry at hi.
+  // [lo, hi] lie between the lower entry at lo and the upper entry at hi. A position that is a
+  // whole number (a value clamped onto the table's first or last entry, or one on an entry) gives
+  // weight 0 to the entry after it, which then adds exactly nothing: the transparent stretch below
+  // a table that starts at the transfer function's knee is skipped too.
   const auto position = [this](float v) {
     const float x = (v - lo_) * scale_;
     return x < 0.0f ? 0.0f : (x > last_ ? last_ : x);
   };
   const int last = entries() - 1;
   const int i = static_cast<int>(position(lo));
-  const int j = std::min(static_cast<int>(position(hi)) + 1, last);
+  const float x_hi = position(hi);
+  const int i_hi = static_cast<int>(x_hi);
+  const int j = std::min(static_cast<float>(i_hi) < x_hi ? i_hi + 1 : i_hi, last);
   return nonzero_before_[static_cast<std::size_t>(j) + 1] ==
          nonzero_before_[static_cast<std::size_t>(i)];
 }

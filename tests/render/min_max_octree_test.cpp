@@ -173,5 +173,32 @@ TEST(StepTable, TransparentOverMeansLookupIsExactlyZero) {
   EXPECT_FALSE(table.transparent_over(0.0f, between));
 }
 
+TEST(StepTable, ValuesClampedBelowAKneeFirstTableAreTransparent) {
+  // The function's first point is its knee: opacity 0 at 0.2, rising to 1 at 1.0. The table
+  // starts at 0.2, so every value below it reads entry 0 alone (weight 0 on entry 1, which is not
+  // zero): those ranges add nothing and must be skippable, or no empty space is ever skipped.
+  const TransferFunction tf({{0.2f, {0.23f, 0.30f, 0.75f, 0.0f}},
+                             {0.6f, {0.87f, 0.87f, 0.87f, 0.5f}},
+                             {1.0f, {0.71f, 0.02f, 0.15f, 1.0f}}},
+                            "test");
+  const StepTable table(tf, 0.0026f, 0.1f, 64);
+  EXPECT_NE(table.lookup(0.2f + 0.5f * 0.8f / 63.0f).a, 0.0f);
+  EXPECT_TRUE(table.transparent_over(-3.0f, 0.1f));
+  EXPECT_TRUE(table.transparent_over(0.0f, 0.2f));
+  EXPECT_FALSE(table.transparent_over(0.0f, 0.21f));
+  EXPECT_FALSE(table.transparent_over(0.5f, 2.0f));
+  std::vector<float> values;
+  for (int i = -50; i <= 1100; ++i) values.push_back(static_cast<float>(i) / 1000.0f);
+  for (std::size_t a = 0; a < values.size(); a += 7) {
+    for (std::size_t b = a; b < values.size(); b += 5) {
+      bool zero = true;
+      for (std::size_t i = a; i <= b; ++i)
+        zero = zero && table.lookup(values[i]) == glm::vec4(0.0f);
+      EXPECT_EQ(table.transparent_over(values[a], values[b]), zero)
+          << values[a] << " .. " << values[b];
+    }
+  }
+}
+
 }  // namespace
 }  // namespace deltacast
