@@ -1,13 +1,16 @@
 #include "contribution_mask.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
-#include <functional>
 #include <limits>
+#include <tuple>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+
+#include "workers.h"
 
 namespace deltacast::detail {
 
@@ -15,10 +18,18 @@ namespace {
 // A node whose rectangle is already this small is marked whole rather than split further (still
 // conservative, and cheaper than projecting its children).
 constexpr std::int64_t kMarkWholeAreaPx = 16;
+// With several threads, the nodes this many levels below the root are the subtrees they take in
+// turn (at most 8^3 of them).
+constexpr int kSharedLevels = 3;
 }  // namespace
 
-void ContributionMask::mark_rect(const Mark& m) {
-  for (int y = m.rect.y0; y < m.rect.y1; ++y) {
+int ContributionMask::first_row(int y0, int phase, int stride) const {
+  const int r = ((y0 - rect_.y0) % stride + stride) % stride;
+  return y0 + (phase - r + stride) % stride;
+}
+
+void ContributionMask::mark_rect(const Mark& m, int phase, int stride) {
+  for (int y = first_row(m.rect.y0, phase, stride); y < m.rect.y1; y += stride) {
     float* near = near_.data() + index(m.rect.x0, y);
     float* far = far_.data() + index(m.rect.x0, y);
     for (int x = 0; x < m.rect.width(); ++x) {
@@ -28,23 +39,17 @@ void ContributionMask::mark_rect(const Mark& m) {
   }
 }
 
-// Perspective: each pixel of a node's rectangle is marked only where its own ray meets the node
-// (a slab test against the box grown by a hundredth of a voxel, far more than the rounding that
-// separates a sample's computed position from the ray's point), with the depths of that stretch.
-// The nodes go nearest first, and a pixel whose depths already reach past the node's depth range
-// on both sides is not tested again.
-void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
-                                 std::vector<Mark>& marks) {
-  // Per pixel: 1 / heading per axis (a zero component's a huge number of its sign, so the slab
-  // test keeps a ray lying inside the slab and drops one outside) and |heading|, the factor from
-  // the heading's parameter to the distance t along the normalised ray.
+// Per pixel: 1 / heading per axis (a zero component's a huge number of its sign, so the slab test
+// keeps a ray lying inside the slab and drops one outside) and |heading|, the factor from the
+// heading's parameter to the distance t along the normalised ray; four planes of near_.size().
+void ContributionMask::set_up_rays(const Camera& camera, int phase, int stride,
+                                   std::vector<float>& ray_data) const {
   const std::size_t px = near_.size();
-  std::vector<float> ray_data(4 * px);
   float* const ix = ray_data.data();
   float* const iy = ix + px;
   float* const iz = iy + px;
   float* const len = iz + px;
-  for (int y = rect_.y0; y < rect_.y1; ++y) {
+  for (int y = first_row(rect_.y0, phase, stride); y < rect_.y1; y += stride) {
     for (int x = rect_.x0; x < rect_.x1; ++x) {
       const glm::vec3 h = camera.heading(x, y);
       const std::size_t i = index(x, y);
@@ -55,13 +60,27 @@ void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
       len[i] = glm::length(h);
     }
   }
+}
+
+// Perspective: each pixel of a node's rectangle is marked only where its own ray meets the node
+// (a slab test against the box grown by a hundredth of a voxel, far more than the rounding that
+// separates a sample's computed position from the ray's point), with the depths of that stretch.
+// The nodes go nearest first, and a pixel whose depths already reach past the node's depth range
+// on both sides is not tested again (the node's depth range holds the stretch, so the min and the
+// max would not change: the result does not depend on the order).
+void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
+                                 const std::vector<Mark>& marks, const std::vector<float>& ray_data,
+                                 int phase, int stride) {
+  const std::size_t px = near_.size();
+  const float* const ix = ray_data.data();
+  const float* const iy = ix + px;
+  const float* const iz = iy + px;
+  const float* const len = iz + px;
   const glm::vec3 eye = camera.spec().eye;
   const glm::vec3 grow = 0.01f * glm::abs(grid.spacing);
-  std::sort(marks.begin(), marks.end(),
-            [](const Mark& a, const Mark& b) { return a.depths.x < b.depths.x; });
   for (const Mark& m : marks) {
     const glm::vec3 lo = m.box.lo - grow - eye, hi = m.box.hi + grow - eye;
-    for (int y = m.rect.y0; y < m.rect.y1; ++y) {
+    for (int y = first_row(m.rect.y0, phase, stride); y < m.rect.y1; y += stride) {
       const std::size_t row = index(m.rect.x0, y);
       const auto count = static_cast<std::size_t>(m.rect.width());
       float* const near = near_.data() + row;
@@ -110,13 +129,16 @@ void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
 }
 
 ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& caster,
-                                   const Rect& rect)
+                                   const Rect& rect, int threads, RenderStats* stats)
     : rect_(rect),
       w_(rect.width()),
       near_(static_cast<std::size_t>(rect.area()), std::numeric_limits<float>::infinity()),
       far_(static_cast<std::size_t>(rect.area()), -std::numeric_limits<float>::infinity()),
       sums_(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(rect.height() + 1), 0) {
   const RenderSettings& settings = caster.settings();
+  threads = std::clamp(threads, 1, std::max(rect.height(), 1));
+  RenderStats unused;
+  RenderStats& worker_stats = stats ? *stats : unused;
   if (settings.mode == RenderMode::Iso && settings.step_vox > 1.0f) {
     std::fill(near_.begin(), near_.end(), -std::numeric_limits<float>::infinity());
     std::fill(far_.begin(), far_.end(), std::numeric_limits<float>::infinity());
@@ -125,9 +147,19 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
     const GridInfo& grid = caster.grid();
     const std::vector<std::uint8_t>& skip = caster.skippable();
     const std::vector<std::uint8_t>& whole = caster.whole();
-    // Descend from the root only into nodes that may contribute, collecting those to mark.
-    std::vector<Mark> marks;
-    const std::function<void(int, glm::ivec3)> visit = [&](int level, glm::ivec3 node) {
+    struct Node {
+      int level;
+      glm::ivec3 index;
+    };
+    // Descend from a node only into nodes that may contribute, collecting those to mark in
+    // `out`; with `defer`, the nodes at level `defer_level` are left in it instead.
+    const int defer_level = std::max(octree.levels() - 1 - kSharedLevels, 0);
+    const auto visit = [&](const auto& self, int level, glm::ivec3 node, std::vector<Mark>& out,
+                           std::vector<Node>* defer) -> void {
+      if (defer != nullptr && level == defer_level) {
+        defer->push_back({level, node});
+        return;
+      }
       const std::size_t offset = octree.node_offset(level, node);
       if (skip[offset] != 0) return;
       Mark m;
@@ -136,7 +168,7 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
       if (m.rect.empty()) return;
       // Its children would mark about the same pixels when they all may contribute.
       if (level == 0 || m.rect.area() <= kMarkWholeAreaPx || whole[offset] != 0) {
-        marks.push_back(m);
+        out.push_back(m);
         return;
       }
       const glm::ivec3 n = octree.node_counts(level - 1);
@@ -144,18 +176,57 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
         for (int dy = 0; dy < 2; ++dy) {
           for (int dx = 0; dx < 2; ++dx) {
             const glm::ivec3 c = 2 * node + glm::ivec3(dx, dy, dz);
-            if (glm::all(glm::lessThan(c, n))) visit(level - 1, c);
+            if (glm::all(glm::lessThan(c, n))) self(self, level - 1, c, out, defer);
           }
         }
       }
     };
-    visit(octree.levels() - 1, glm::ivec3(0));
-    if (camera.spec().orthographic) {
-      // Every pixel of a node's rectangle, with the node's depth range.
-      for (const Mark& m : marks) mark_rect(m);
+    std::vector<Mark> marks;
+    const glm::ivec3 root(0);
+    if (threads == 1) {
+      visit(visit, octree.levels() - 1, root, marks, nullptr);
     } else {
-      mark_rays(camera, grid, marks);
+      std::vector<Node> subtrees;
+      visit(visit, octree.levels() - 1, root, marks, &subtrees);
+      std::vector<std::vector<Mark>> found(subtrees.size());
+      std::atomic<std::size_t> next{0};
+      detail::run_workers(
+          threads,
+          [&](RenderStats&) {
+            for (std::size_t i = next++; i < subtrees.size(); i = next++) {
+              visit(visit, subtrees[i].level, subtrees[i].index, found[i], nullptr);
+            }
+          },
+          worker_stats);
+      for (const std::vector<Mark>& f : found) marks.insert(marks.end(), f.begin(), f.end());
     }
+    const bool perspective = !camera.spec().orthographic;
+    std::vector<float> ray_data;
+    if (perspective) {
+      ray_data.resize(4 * near_.size());
+      // Nearest first; ties broken by the box, so the order (and which pixel tests the depth
+      // check saves) is the same whatever order the threads collected the nodes in.
+      std::sort(marks.begin(), marks.end(), [](const Mark& a, const Mark& b) {
+        return std::tie(a.depths.x, a.box.lo.x, a.box.lo.y, a.box.lo.z, a.box.hi.x, a.box.hi.y,
+                        a.box.hi.z) < std::tie(b.depths.x, b.box.lo.x, b.box.lo.y, b.box.lo.z,
+                                               b.box.hi.x, b.box.hi.y, b.box.hi.z);
+      });
+    }
+    // Each thread marks the rows of its phase, so no two write the same pixel.
+    std::atomic<int> next_phase{0};
+    detail::run_workers(
+        threads,
+        [&](RenderStats&) {
+          const int phase = next_phase++;
+          if (perspective) {
+            set_up_rays(camera, phase, threads, ray_data);
+            mark_rays(camera, grid, marks, ray_data, phase, threads);
+          } else {
+            // Every pixel of a node's rectangle, with the node's depth range.
+            for (const Mark& m : marks) mark_rect(m, phase, threads);
+          }
+        },
+        worker_stats);
   }
   const int h = rect.height();
   for (int y = 0; y < h; ++y) {

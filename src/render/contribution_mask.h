@@ -29,9 +29,15 @@ namespace deltacast::detail {
 // of those nodes (the ray's own stretches, or the nodes' depth ranges, Camera::bounding_rect):
 // the samples before and after lie in skippable nodes only, so a ray may start and end there
 // (BlockCaster::cast, with two samples of margin) with the same result.
+//
+// With threads > 1 the nodes to mark are collected and the pixels marked by that many threads
+// (the subtrees below the top levels taken in turn, the rows interleaved); every pixel's depths
+// are a min and a max over the same nodes, so the mask does not depend on the thread count. The
+// CPU time of the threads started for it goes to stats->worker_cpu_s.
 class ContributionMask {
  public:
-  ContributionMask(const Camera& camera, const BlockCaster& caster, const Rect& rect);
+  ContributionMask(const Camera& camera, const BlockCaster& caster, const Rect& rect,
+                   int threads = 1, RenderStats* stats = nullptr);
 
   bool inside(int x, int y) const { return rect_.contains(x, y); }
   // Whether pixel (x, y) (global, inside the rect) may be non-empty.
@@ -59,8 +65,13 @@ class ContributionMask {
     Rect rect;
     glm::vec2 depths;
   };
-  void mark_rect(const Mark& m);
-  void mark_rays(const Camera& camera, const GridInfo& grid, std::vector<Mark>& marks);
+  // Rows y of the rect with (y - rect.y0) % stride == phase only.
+  void mark_rect(const Mark& m, int phase, int stride);
+  void set_up_rays(const Camera& camera, int phase, int stride, std::vector<float>& ray_data) const;
+  void mark_rays(const Camera& camera, const GridInfo& grid, const std::vector<Mark>& marks,
+                 const std::vector<float>& ray_data, int phase, int stride);
+  // The first row of [y0, y1) in the rows of `phase`.
+  int first_row(int y0, int phase, int stride) const;
 
   Rect rect_;
   int w_;

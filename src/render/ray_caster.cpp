@@ -1119,7 +1119,7 @@ Image render_image(const Camera& camera, const detail::BlockCaster& caster, cons
   } else {
     // Empty screen space is skipped with the octree, exactly (contribution_mask.h).
     std::optional<detail::ContributionMask> mask;
-    if (settings.octree) mask.emplace(camera, caster, rect);
+    if (settings.octree) mask.emplace(camera, caster, rect, settings.threads, &local);
     cast_rows(camera, caster, mask ? &*mask : nullptr, settings.threads, image, local);
   }
   if (stats) stats->add(local);

@@ -273,6 +273,40 @@ TEST(ContributionMask, DepthsHoldEverySampleThatMayContribute) {
   EXPECT_GT(checked, 10000);
 }
 
+// Built by several threads (subtrees taken in turn, rows interleaved), the mask marks the same
+// pixels with the same depths as one thread does: each pixel's depths are a min and a max.
+TEST(ContributionMask, EveryThreadCountGivesTheSameMask) {
+  const GridInfo grid = unit_cube_grid({45, 38, 33});
+  const Box3i all{glm::ivec3(0), grid.dims};
+  const VoxelBlock whole(grid, all, sample_field(default_gaussian_field(), grid, all));
+  const MinMaxOctree octree(whole);
+  std::int64_t marked = 0;
+  for (RenderMode mode : {RenderMode::Iso, RenderMode::Dvr}) {
+    RenderSettings s;
+    s.mode = mode;
+    const detail::BlockCaster caster(whole, &octree, all, s);
+    for (const View& view : views(grid, 48, 40)) {
+      const Camera camera(view.spec);
+      const Rect rect = camera.bounding_rect(owned_world_box(grid, all));
+      const detail::ContributionMask one(camera, caster, rect);
+      for (int threads : {2, 3, 7}) {
+        RenderStats stats;
+        const detail::ContributionMask many(camera, caster, rect, threads, &stats);
+        EXPECT_EQ(many.count(), one.count()) << view.name << ", " << threads << " threads";
+        for (int y = rect.y0; y < rect.y1; ++y) {
+          for (int x = rect.x0; x < rect.x1; ++x) {
+            ASSERT_EQ(many.marked(x, y), one.marked(x, y)) << view.name << " " << x << "," << y;
+            if (!one.marked(x, y)) continue;
+            ASSERT_EQ(many.depths(x, y), one.depths(x, y)) << view.name << " " << x << "," << y;
+          }
+        }
+      }
+      marked += one.count();
+    }
+  }
+  EXPECT_GT(marked, 1000);
+}
+
 // The eight-lane (AVX2) and four-lane (SSE2) dvr loops take the same samples and give the same
 // bits, for the whole volume and for blocks with ghosts.
 TEST(WideLanes, EightAndFourLanesGiveBitIdenticalRays) {
