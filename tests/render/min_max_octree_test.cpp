@@ -133,6 +133,15 @@ TEST(MinMaxOctree, RangesBoundEveryInterpolatedValue) {
   }
 }
 
+// Whether table.lookup is exactly zero at every value of values[a..b].
+bool lookups_zero(const StepTable& table, const std::vector<float>& values, std::size_t a,
+                  std::size_t b) {
+  for (std::size_t i = a; i <= b; ++i) {
+    if (table.lookup(values[i]) != glm::vec4(0.0f)) return false;
+  }
+  return true;
+}
+
 TEST(StepTable, TransparentOverMeansLookupIsExactlyZero) {
   // Opacity zero up to 0.3, then a ramp, zero again from 0.7.
   const TransferFunction tf({{0.0f, {0.5f, 0.5f, 0.5f, 0.0f}},
@@ -153,9 +162,7 @@ TEST(StepTable, TransparentOverMeansLookupIsExactlyZero) {
   for (int i = -20; i <= 1020; ++i) values.push_back(static_cast<float>(i) / 1000.0f);
   for (std::size_t a = 0; a < values.size(); a += 7) {
     for (std::size_t b = a; b < values.size(); b += 5) {
-      bool zero = true;
-      for (std::size_t i = a; i <= b; ++i)
-        zero = zero && table.lookup(values[i]) == glm::vec4(0.0f);
+      const bool zero = lookups_zero(table, values, a, b);
       if (table.transparent_over(values[a], values[b])) {
         ASSERT_TRUE(zero) << values[a] << " .. " << values[b];
       }
@@ -191,10 +198,7 @@ TEST(StepTable, ValuesClampedBelowAKneeFirstTableAreTransparent) {
   for (int i = -50; i <= 1100; ++i) values.push_back(static_cast<float>(i) / 1000.0f);
   for (std::size_t a = 0; a < values.size(); a += 7) {
     for (std::size_t b = a; b < values.size(); b += 5) {
-      bool zero = true;
-      for (std::size_t i = a; i <= b; ++i)
-        zero = zero && table.lookup(values[i]) == glm::vec4(0.0f);
-      EXPECT_EQ(table.transparent_over(values[a], values[b]), zero)
+      EXPECT_EQ(table.transparent_over(values[a], values[b]), lookups_zero(table, values, a, b))
           << values[a] << " .. " << values[b];
     }
   }
