@@ -83,7 +83,9 @@ def ensure_venv():
     """Re-runs this script inside bench/peers/.venv, making it on the first run."""
     if os.path.realpath(sys.prefix) == os.path.realpath(VENV):
         return
-    ensure_debian(["libosmesa6", "python3-venv"])
+    ensure_debian(["libosmesa6"])
+    if subprocess.run([sys.executable, "-c", "import ensurepip"]).returncode != 0:
+        ensure_debian(["python3-venv"])  # Debian's python3 makes venvs only with it
     python = os.path.join(VENV, "bin", "python")
     stamp = os.path.join(VENV, "peers-packages.txt")
     wanted = "\n".join(PIP_PACKAGES) + "\n"

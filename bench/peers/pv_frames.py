@@ -8,14 +8,14 @@ JSON: frame_ms (the mean Render() time) and IceT's own timers from every rank's 
 import argparse
 import json
 import math
+import os
 import sys
 import time
 
 from paraview import servermanager as sm
 from paraview import simple as pv
 
-HERE = __file__.rsplit("/", 1)[0]
-sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import peers_bench as scene  # noqa: E402  (the scene's constants and camera, one definition)
 
 
