@@ -26,8 +26,8 @@ Every tool reads the same raw float32 volume that this script writes. Sections:
             composite + gather phases (--report) for direct send, binary swap and radix-k.
 
 The first run makes a venv under bench/peers/.venv (vtk, numpy, OpenEXR from PyPI) and installs
-Debian's libosmesa6 when it is missing; `--pvbatch` sections need Debian's paraview and xvfb
-(installed with --install-paraview).
+Debian's libosmesa6 when it is missing; the frames and composite sections need Debian's paraview
+and xvfb (installed with --install-paraview) and run pvbatch under an Xvfb server of their own.
 
     bench/peers/peers_bench.py [--exe build/src/app/deltacast] [--sections render,frames,composite]
         [--sizes 64,128,192,256] [--modes iso,dvr] [--threads 1,2] [--frames 10] [--rounds 3]
@@ -436,24 +436,67 @@ def section_render(a, workdir):
 PVBATCH_SCRIPT = os.path.join(HERE, "pv_frames.py")
 
 
-def run_pvbatch(ranks, raw, n, mode, frames):
+class Xvfb:
+    """An X server of this run's own for pvbatch (-ac: the ranks mpirun starts need no cookie),
+    on the first display number without a lock file; stopped on exit."""
+
+    def __init__(self):
+        self.proc = None
+        self.display = None
+
+    def start(self):
+        if self.proc is not None:
+            return self.display
+        for number in range(140, 200):
+            if os.path.exists(f"/tmp/.X{number}-lock"):
+                continue
+            proc = subprocess.Popen(["Xvfb", f":{number}", "-ac", "-nolisten", "tcp", "-screen",
+                                     "0", "640x480x24"], stdout=subprocess.DEVNULL,
+                                    stderr=subprocess.DEVNULL)
+            socket = f"/tmp/.X11-unix/X{number}"
+            for _ in range(100):
+                if os.path.exists(socket) or proc.poll() is not None:
+                    break
+                time.sleep(0.05)
+            if proc.poll() is None and os.path.exists(socket):
+                self.proc, self.display = proc, f":{number}"
+                return self.display
+            proc.kill()
+            proc.wait()
+        sys.exit("could not start Xvfb on any display from :140 to :199")
+
+    def stop(self):
+        if self.proc is not None:
+            self.proc.terminate()
+            self.proc.wait()
+            self.proc = None
+
+
+XVFB = Xvfb()
+
+
+def run_pvbatch(ranks, raw, n, mode, frames, attempts=3):
     """pvbatch's frame time (rank 0's view of the collective Render()), ms, and IceT's own
-    per-frame composite and collect times from the ranks' timer logs (pv_frames.py)."""
-    with tempfile.TemporaryDirectory() as tmp:
-        out = os.path.join(tmp, "pv.json")
-        # -ac: the ranks that mpirun starts reach the server without xvfb-run's cookie.
-        cmd = ["xvfb-run", "-a", "-s", "-ac -screen 0 640x480x24", "mpirun", "--oversubscribe",
-               "-np", str(ranks), "pvbatch", PVBATCH_SCRIPT, "--raw", raw, "--size", str(n),
-               "--mode", mode, "--frames", str(frames), "--out", out, "--image", str(IMAGE)]
-        done = subprocess.run(cmd, env=mpi_env(), capture_output=True, text=True)
-        if done.returncode != 0 or not os.path.exists(out):
-            sys.exit(f"pvbatch failed ({done.returncode}): {' '.join(cmd)}\n{done.stderr[-3000:]}")
-        with open(out) as f:
-            return json.load(f)
+    per-frame composite and collect times from the ranks' timer logs (pv_frames.py). A run that
+    fails is tried again (at most `attempts` in all), the failure shown."""
+    env = dict(mpi_env(), DISPLAY=XVFB.start())
+    cmd = ["mpirun", "--oversubscribe", "-np", str(ranks), "pvbatch", PVBATCH_SCRIPT, "--raw", raw,
+           "--size", str(n), "--mode", mode, "--frames", str(frames), "--image", str(IMAGE)]
+    for attempt in range(1, attempts + 1):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "pv.json")
+            done = subprocess.run(cmd + ["--out", out], env=env, capture_output=True, text=True)
+            if done.returncode == 0 and os.path.exists(out):
+                with open(out) as f:
+                    return json.load(f)
+        lines = [line for line in done.stderr.splitlines() if "ERR|" in line or "Error" in line]
+        print(f"#   pvbatch failed ({done.returncode}, try {attempt} of {attempts}): "
+              f"{(lines or ['no error line'])[0][:200]}", flush=True)
+    sys.exit(f"pvbatch failed {attempts} times: {' '.join(cmd)}\n{done.stderr[-3000:]}")
 
 
 def pvbatch_missing():
-    for tool in ("pvbatch", "xvfb-run", "mpirun"):
+    for tool in ("pvbatch", "Xvfb", "mpirun"):
         if shutil.which(tool) is None:
             return tool
     return None
@@ -556,12 +599,15 @@ def main():
     workdir = os.path.join(ROOT, "build", "peers")
     os.makedirs(workdir, exist_ok=True)
     os.makedirs(a.images, exist_ok=True)
-    if "render" in sections:
-        section_render(a, workdir)
-    if "frames" in sections:
-        section_frames(a, workdir)
-    if "composite" in sections:
-        section_composite(a, workdir)
+    try:
+        if "render" in sections:
+            section_render(a, workdir)
+        if "frames" in sections:
+            section_frames(a, workdir)
+        if "composite" in sections:
+            section_composite(a, workdir)
+    finally:
+        XVFB.stop()
 
 
 if __name__ == "__main__":
