@@ -37,6 +37,7 @@ import json
 import math
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -475,7 +476,7 @@ class Xvfb:
 XVFB = Xvfb()
 
 
-def run_pvbatch(ranks, raw, n, mode, frames, attempts=3):
+def run_pvbatch(ranks, raw, n, mode, frames, attempts=3, timeout_s=120):
     """pvbatch's frame time (rank 0's view of the collective Render()), ms, and IceT's own
     per-frame composite and collect times from the ranks' timer logs (pv_frames.py). A run that
     fails is tried again (at most `attempts` in all), the failure shown."""
@@ -485,14 +486,24 @@ def run_pvbatch(ranks, raw, n, mode, frames, attempts=3):
     for attempt in range(1, attempts + 1):
         with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(tmp, "pv.json")
-            done = subprocess.run(cmd + ["--out", out], env=env, capture_output=True, text=True)
-            if done.returncode == 0 and os.path.exists(out):
+            # A session of its own, so that a run which hangs (a rank without its render
+            # window waits in a barrier) can be ended whole, mpirun and its ranks.
+            proc = subprocess.Popen(cmd + ["--out", out], env=env, stdout=subprocess.DEVNULL,
+                                    stderr=subprocess.PIPE, text=True, start_new_session=True)
+            try:
+                _, err = proc.communicate(timeout=timeout_s)
+                status = str(proc.returncode)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                _, err = proc.communicate()
+                status = f"no answer in {timeout_s} s"
+            if proc.returncode == 0 and os.path.exists(out):
                 with open(out) as f:
                     return json.load(f)
-        lines = [line for line in done.stderr.splitlines() if "ERR|" in line or "Error" in line]
-        print(f"#   pvbatch failed ({done.returncode}, try {attempt} of {attempts}): "
+        lines = [line for line in err.splitlines() if "ERR|" in line or "Error" in line]
+        print(f"#   pvbatch failed ({status}, try {attempt} of {attempts}): "
               f"{(lines or ['no error line'])[0][:200]}", flush=True)
-    sys.exit(f"pvbatch failed {attempts} times: {' '.join(cmd)}\n{done.stderr[-3000:]}")
+    sys.exit(f"pvbatch failed {attempts} times: {' '.join(cmd)}\n{err[-3000:]}")
 
 
 def pvbatch_missing():
