@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -1084,25 +1085,52 @@ void check_settings(const RenderSettings& settings) {
   }
 }
 
-// Every row of `rect`, shared out to `threads` workers a row at a time; each pixel is computed
-// alone, so the image does not depend on the thread count. With `mask`, pixels it leaves unmarked
-// are not cast: their rays are exactly empty, and the image already holds zero there.
+// Rows taken at a time from a band's counter: few enough that the bands even out at the end.
+constexpr int kRowsPerTake = 2;
+
+// Every row of `rect`, shared out to `threads` workers; each pixel is computed alone, so the
+// image does not depend on the thread count. The rows are cut into one contiguous band per
+// worker, which it works through from the top, and a worker whose band is done takes rows from
+// the next bands that are not: neighbouring rows read the same bricks, and on one core they share
+// its cache (rows dealt out one at a time left each core's cache holding the whole frame's
+// bricks). With `mask`, pixels it leaves unmarked are not cast: their rays are exactly empty, and
+// the image already holds zero there.
 void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
                const detail::ContributionMask* mask, int threads, Image& image,
                RenderStats& stats) {
   const Rect rect = image.rect();
-  std::atomic<int> next_row{rect.y0};
+  const int workers = std::max(std::min(threads, rect.height()), 1);
+  struct alignas(64) Band {
+    std::atomic<int> next{0};
+    int end = 0;
+  };
+  std::vector<Band> bands(static_cast<std::size_t>(workers));
+  for (int b = 0; b < workers; ++b) {
+    const auto edge = [&](int i) {
+      return rect.y0 + static_cast<int>(std::int64_t{rect.height()} * i / workers);
+    };
+    bands[static_cast<std::size_t>(b)].next = edge(b);
+    bands[static_cast<std::size_t>(b)].end = edge(b + 1);
+  }
+  std::atomic<int> next_worker{0};
   const auto work = [&](RenderStats& local) {
-    for (int y = next_row++; y < rect.y1; y = next_row++) {
-      for (int x = rect.x0; x < rect.x1; ++x) {
-        if (mask && !mask->marked(x, y)) continue;
-        image.at(x, y) = mask ? caster.cast(camera.ray(x, y), local, mask->depths(x, y))
-                              : caster.cast(camera.ray(x, y), local);
-        ++local.rays_cast;
+    const int own = next_worker++;
+    for (int i = 0; i < workers; ++i) {
+      Band& band = bands[static_cast<std::size_t>((own + i) % workers)];
+      for (int y0 = band.next.fetch_add(kRowsPerTake); y0 < band.end;
+           y0 = band.next.fetch_add(kRowsPerTake)) {
+        for (int y = y0; y < std::min(y0 + kRowsPerTake, band.end); ++y) {
+          for (int x = rect.x0; x < rect.x1; ++x) {
+            if (mask && !mask->marked(x, y)) continue;
+            image.at(x, y) = mask ? caster.cast(camera.ray(x, y), local, mask->depths(x, y))
+                                  : caster.cast(camera.ray(x, y), local);
+            ++local.rays_cast;
+          }
+        }
       }
     }
   };
-  detail::run_workers(std::min(threads, rect.height()), work, stats);
+  detail::run_workers(workers, work, stats);
 }
 
 // One frame of `caster`'s block seen by `camera`.
