@@ -43,6 +43,7 @@ void ContributionMask::mark_rect(const Mark& m, int phase, int stride) {
 // keeps a ray lying inside the slab and drops one outside) and |heading|, the factor from the
 // heading's parameter to the distance t along the normalised ray; four planes of near_.size().
 void ContributionMask::set_up_rays(const Camera& camera, int phase, int stride,
+                                   const std::vector<glm::ivec2>& spans,
                                    std::vector<float>& ray_data) const {
   const std::size_t px = near_.size();
   float* const ix = ray_data.data();
@@ -50,7 +51,8 @@ void ContributionMask::set_up_rays(const Camera& camera, int phase, int stride,
   float* const iz = iy + px;
   float* const len = iz + px;
   for (int y = first_row(rect_.y0, phase, stride); y < rect_.y1; y += stride) {
-    for (int x = rect_.x0; x < rect_.x1; ++x) {
+    const glm::ivec2 span = spans[static_cast<std::size_t>(y - rect_.y0)];
+    for (int x = span.x; x < span.y; ++x) {
       const glm::vec3 h = camera.heading(x, y);
       const std::size_t i = index(x, y);
       const auto inverse = [](float c) { return c != 0.0f ? 1.0f / c : std::copysign(1e30f, c); };
@@ -202,8 +204,18 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
     }
     const bool perspective = !camera.spec().orthographic;
     std::vector<float> ray_data;
+    // Per row of the rect, the columns [x, y) that some node's rectangle covers: the only pixels
+    // whose rays mark_rays tests.
+    std::vector<glm::ivec2> spans;
     if (perspective) {
       ray_data.resize(4 * near_.size());
+      spans.assign(static_cast<std::size_t>(rect.height()), glm::ivec2(rect.x1, rect.x0));
+      for (const Mark& m : marks) {
+        for (int y = m.rect.y0; y < m.rect.y1; ++y) {
+          glm::ivec2& span = spans[static_cast<std::size_t>(y - rect.y0)];
+          span = {std::min(span.x, m.rect.x0), std::max(span.y, m.rect.x1)};
+        }
+      }
       // Nearest first; ties broken by the box, so the order (and which pixel tests the depth
       // check saves) is the same whatever order the threads collected the nodes in.
       std::sort(marks.begin(), marks.end(), [](const Mark& a, const Mark& b) {
@@ -219,7 +231,7 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
         [&](RenderStats&) {
           const int phase = next_phase++;
           if (perspective) {
-            set_up_rays(camera, phase, threads, ray_data);
+            set_up_rays(camera, phase, threads, spans, ray_data);
             mark_rays(camera, grid, marks, ray_data, phase, threads);
           } else {
             // Every pixel of a node's rectangle, with the node's depth range.
