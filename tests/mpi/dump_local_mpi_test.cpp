@@ -3,6 +3,7 @@
 // local images composited front to back in block visibility order give the frame. Verdicts are
 // reduced over ranks.
 #include <mpi.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -127,8 +128,13 @@ int main(int argc, char** argv) {
   int failures = 0;
   {
     auto comm = make_mpi_communicator();
+    // The folder is named for rank 0's process too, so that two runs of the suite on one machine
+    // (several checkouts) do not remove each other's images.
+    int root_pid = comm->rank() == kRoot ? static_cast<int>(getpid()) : 0;
+    MPI_Bcast(&root_pid, 1, MPI_INT, kRoot, MPI_COMM_WORLD);
     const std::string dir =
-        (fs::temp_directory_path() / ("deltacast_dump_local_mpi." + std::to_string(comm->size())))
+        (fs::temp_directory_path() / ("deltacast_dump_local_mpi." + std::to_string(comm->size()) +
+                                      "." + std::to_string(root_pid)))
             .string();
     if (comm->rank() == kRoot) {
       fs::remove_all(dir);
