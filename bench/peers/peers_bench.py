@@ -23,7 +23,8 @@ Every tool reads the same raw float32 volume that this script writes. Sections:
             under Xvfb); skipped with a note when pvbatch is absent.
   composite IceT's compositing time alone (pvbatch's timer log: IceT's composite and collect
             times per frame) on 2 and 4 ranks, 256^2, next to deltacast's redistribution +
-            composite + gather phases (--report) for direct send, binary swap and radix-k.
+            composite + gather phases (--report) for direct send, binary swap and radix-k, each
+            dense and with --sparse on.
 
 The first run makes a venv under bench/peers/.venv (vtk, numpy, OpenEXR from PyPI) and installs
 Debian's libosmesa6 when it is missing; the frames and composite sections need Debian's paraview
@@ -549,14 +550,16 @@ def section_composite(a, workdir):
         return []
     n = a.pv_size
     raw, tf = write_scene_files(workdir, n)
-    schemes = ["direct", "binary-swap", "radix-k"]
+    # Each scheme dense and with active-pixel runs (--sparse on, as IceT sends its images).
+    schemes = {f"{c}{'+sparse' if sparse == 'on' else ''}": ("--composite", c, "--sparse", sparse)
+               for c in ("direct", "binary-swap", "radix-k") for sparse in ("off", "on")}
     print(f"# composite: {n}^3 dvr, {IMAGE}x{IMAGE}, {a.frames} frames, best of {a.rounds} rounds; "
           f"load {load_line()}")
     print("# IceT: ICET_COMPOSITE_TIME + ICET_COLLECT_TIME per frame from pvbatch's timer logs; "
           "deltacast: redistribution + composite + gather phases (wall); each as min/max over the "
           "ranks (the max includes waiting for the slowest rank's render), mean over frames, ms")
     head = f"{'ranks':>5} {'icet_min':>9} {'icet_max':>9}"
-    head += "".join(f" {s + '_min':>16} {s + '_max':>16}" for s in schemes)
+    head += "".join(f" {s + '_min':>22} {s + '_max':>22}" for s in schemes)
     print(head)
     rows = []
     for ranks in [int(r) for r in a.composite_ranks.split(",")]:
@@ -565,15 +568,14 @@ def section_composite(a, workdir):
             pv = run_pvbatch(ranks, raw, n, "dvr", a.frames)
             for key in ("icet_min_ms", "icet_max_ms"):
                 best[key] = min(best.get(key, math.inf), pv.get(key, math.nan))
-            for s in schemes:
-                dc = deltacast_frame_ms(a.exe, raw, tf, n, "dvr", 1, a.frames, ranks,
-                                        ("--composite", s))
+            for s, extra in schemes.items():
+                dc = deltacast_frame_ms(a.exe, raw, tf, n, "dvr", 1, a.frames, ranks, extra)
                 for stat in ("min", "max"):
                     key = f"{s}_{stat}"
                     best[key] = min(best.get(key, math.inf), dc[f"comp_{stat}"])
         rows.append({"ranks": ranks, **best})
         line = f"{ranks:>5} {best['icet_min_ms']:>9.3f} {best['icet_max_ms']:>9.3f}"
-        line += "".join(f" {best[s + '_min']:>16.3f} {best[s + '_max']:>16.3f}" for s in schemes)
+        line += "".join(f" {best[s + '_min']:>22.3f} {best[s + '_max']:>22.3f}" for s in schemes)
         print(line, flush=True)
     return rows
 
