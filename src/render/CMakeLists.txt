@@ -3,6 +3,7 @@
 deltacast_add_library(render INSTALL
   SOURCES
     adaptive_sampling.cpp
+    brick_need.cpp
     camera.cpp
     contribution_mask.cpp
     min_max_octree.cpp

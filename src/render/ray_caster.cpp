@@ -1135,9 +1135,10 @@ void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
 
 // One frame of `caster`'s block seen by `camera`.
 Image render_image(const Camera& camera, const detail::BlockCaster& caster, const Box3i& owned,
-                   RenderStats* stats) {
+                   RenderStats* stats, const Rect* clip = nullptr) {
   const RenderSettings& settings = caster.settings();
-  const Rect rect = camera.bounding_rect(owned_world_box(caster.grid(), owned));
+  Rect rect = camera.bounding_rect(owned_world_box(caster.grid(), owned));
+  if (clip) rect = intersect(rect, *clip);
   Image image(rect);
   if (rect.empty() || owned.empty()) return image;
   RenderStats local;
@@ -1169,6 +1170,10 @@ BlockRenderer& BlockRenderer::operator=(BlockRenderer&&) noexcept = default;
 
 Image BlockRenderer::render(const Camera& camera, RenderStats* stats) const {
   return render_image(camera, *caster_, owned_, stats);
+}
+
+Image BlockRenderer::render(const Camera& camera, const Rect& clip, RenderStats* stats) const {
+  return render_image(camera, *caster_, owned_, stats, &clip);
 }
 
 Image render_block(const Camera& camera, const VoxelBlock& voxels, const MinMaxOctree& octree,

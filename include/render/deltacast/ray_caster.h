@@ -141,6 +141,10 @@ class BlockRenderer {
 
   // The image covers camera.bounding_rect of the owned box; pixels whose rays miss it are zero.
   Image render(const Camera& camera, RenderStats* stats = nullptr) const;
+  // The same pixels for the part of that rectangle inside `clip` (image partition renders a
+  // block's rays for one screen tile at a time): each pixel is cast alone, so it equals the
+  // unclipped image's pixel.
+  Image render(const Camera& camera, const Rect& clip, RenderStats* stats = nullptr) const;
 
  private:
   Box3i owned_;
