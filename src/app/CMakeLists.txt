@@ -19,6 +19,7 @@ deltacast_add_library(app
     frame_loop.cpp
     frame_stats.cpp
     image_io.cpp
+    image_partition.cpp
     memory_budget.cpp
     output_file.cpp
     output_paths.cpp

@@ -237,6 +237,11 @@ FramePipeline::FramePipeline(Communicator& comm, const Options& options)
   if (!options.redistribution_only) {
     renderer_.emplace(scene_.voxels, scene_.octree, scene_.owned, render_);
   }
+  if (options.algorithm == Algorithm::Image) {
+    image_ = std::make_unique<ImagePartition>(scene_.grid, scene_.blocks, ghost_voxels(render_),
+                                              comm.rank(), scene_.voxels, *renderer_, render_,
+                                              regions_, mine_, options.cache_bytes);
+  }
 }
 
 void FramePipeline::hold_for_network(const std::vector<std::vector<std::uint64_t>>& rounds,
@@ -352,11 +357,70 @@ Image FramePipeline::timed_gather(RankFrameRecord& rec,
   return frame;
 }
 
+void FramePipeline::composite_and_gather(const Camera& camera,
+                                         const std::vector<Fragment>& fragments,
+                                         FrameResult& result) {
+  RankFrameRecord& rec = result.record;
+  std::vector<Image> composited;
+  {
+    const PhaseClock clock(comm_);
+    CompositeStats cs;
+    composited = composite(fragments, mine_, regions_, visibility_ranks(camera), &cs);
+    rec.over_px = cs.over_px;
+    for (const Image& region : composited) {
+      rec.gather_packed_px += static_cast<std::uint64_t>(region.rect().area());
+    }
+    end_compute_phase(comm_, clock, 0.0, true, options_.node, Phase::Composite, rec);
+  }
+  result.frame = timed_gather(rec, [&] {
+    return gather(comm_, regions_, owner_, composited, kRoot, options_.wire_format, encoding());
+  });
+}
+
+std::vector<Fragment> FramePipeline::fetch_and_render_tiles(const Camera& camera,
+                                                            FrameResult& result) {
+  RankFrameRecord& rec = result.record;
+  comm_.barrier();
+  {
+    const PhaseClock clock(comm_);
+    const double start = comm_.now();
+    const BrickFetchStats fs = image_->fetch(comm_, camera);
+    if (options_.emulate_network) hold_for_network({fs.bytes_to}, start);
+    rec.phase[static_cast<int>(Phase::Redistribute)] = clock.elapsed();
+    rec.bytes_sent = fs.bytes_sent;
+    rec.messages_sent = fs.messages_sent;
+    rec.bricks_needed = fs.bricks_needed;
+    rec.bricks_fetched = fs.bricks_fetched;
+    result.bytes_to = fs.bytes_to;
+  }
+  rec.charged_s[static_cast<int>(Phase::Redistribute)] =
+      charged_compute_s(options_.node, Phase::Redistribute, rec);
+  const PhaseClock clock(comm_);
+  RenderStats stats;
+  std::vector<Fragment> fragments = image_->render(camera, &stats);
+  for (const Fragment& f : fragments) {
+    rec.local_image_px += static_cast<std::uint64_t>(f.image.rect().area());
+  }
+  rec.rays = stats.rays;
+  rec.rays_cast = stats.rays_cast;
+  rec.samples = stats.samples;
+  rec.shadings = stats.shadings;
+  end_compute_phase(comm_, clock, stats.worker_cpu_s, true, options_.node, Phase::Render, rec);
+  return fragments;
+}
+
 FrameResult FramePipeline::render(const Camera& camera) {
   FrameResult result;
   RankFrameRecord& rec = result.record;
   comm_.barrier();
   const PhaseClock frame_clock(comm_);
+  if (image_) {
+    composite_and_gather(camera, fetch_and_render_tiles(camera, result), result);
+    rec.cache_bytes = image_->finish_frame();
+    rec.frame_wall_s = frame_clock.elapsed().wall_s;
+    rec.peak_rss_bytes = peak_rss_bytes();
+    return result;
+  }
 
   // Render (or, for the Sec. 5 test program, only the bounding rectangle).
   LocalImage local;
@@ -423,22 +487,7 @@ FrameResult FramePipeline::render(const Camera& camera) {
   result.bytes_to = xs.bytes_to;
   result.bytes_to.resize(static_cast<std::size_t>(comm_.size()), 0);
 
-  if (!options_.redistribution_only) {
-    std::vector<Image> composited;
-    {
-      const PhaseClock clock(comm_);
-      CompositeStats cs;
-      composited = composite(fragments, mine_, regions_, visibility_ranks(camera), &cs);
-      rec.over_px = cs.over_px;
-      for (const Image& region : composited) {
-        rec.gather_packed_px += static_cast<std::uint64_t>(region.rect().area());
-      }
-      end_compute_phase(comm_, clock, 0.0, true, options_.node, Phase::Composite, rec);
-    }
-    result.frame = timed_gather(rec, [&] {
-      return gather(comm_, regions_, owner_, composited, kRoot, options_.wire_format, encoding());
-    });
-  }
+  if (!options_.redistribution_only) composite_and_gather(camera, fragments, result);
   rec.frame_wall_s = frame_clock.elapsed().wall_s;
   rec.peak_rss_bytes = peak_rss_bytes();
   if (!options_.dump_local_dir.empty()) result.local = std::move(local.image);

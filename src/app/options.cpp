@@ -101,6 +101,57 @@ void require(bool ok, const std::string& option, const std::string& value,
   if (!ok) throw UserError(option + " " + value + " is out of range: " + accepted);
 }
 
+// --algorithm and --cache, and the options image partition has no use for.
+void check_algorithm(const CLI::App& app, const std::string& algorithm, const std::string& cache,
+                     Options& o) {
+  if (algorithm == "object") {
+    o.algorithm = Algorithm::Object;
+  } else if (algorithm == "image") {
+    o.algorithm = Algorithm::Image;
+  } else {
+    throw UserError("--algorithm " + quote_input(algorithm) +
+                    " is not known: give object or image");
+  }
+  const std::optional<std::uint64_t> bytes = detail::parse_whole<std::uint64_t>(cache);
+  if (!bytes || cache.empty() || cache.front() < '0' || cache.front() > '9') {
+    throw UserError("--cache " + quote_input(cache) +
+                    " is not a whole number of bytes from 0 to 2^64-1");
+  }
+  o.cache_bytes = *bytes;
+  if (o.algorithm == Algorithm::Object) {
+    if (app.count("--cache") > 0) {
+      o.warnings.push_back("--cache has no effect with --algorithm object (it applies to image)");
+    }
+    return;
+  }
+  const auto refuse = [](const std::string& what, const std::string& why) {
+    throw UserError(what + " cannot be used with --algorithm image: " + why);
+  };
+  if (o.composite.scheme != CompositeScheme::Direct) {
+    refuse("--composite " + app.get_option("--composite")->as<std::string>(),
+           "its tiles are rendered whole, nothing is composited across ranks (give --composite "
+           "direct or --algorithm object)");
+  }
+  if (o.redistribution_only) {
+    refuse("--redistribution-only",
+           "the Sec. 5 test program redistributes pixels (give "
+           "--algorithm object)");
+  }
+  if (o.render.adaptive) {
+    refuse("--adaptive on",
+           "adaptive sampling subdivides a block's whole image, not a tile's "
+           "(give --adaptive off)");
+  }
+  if (!o.dump_local_dir.empty()) {
+    refuse("--dump-local", "a rank has no local image of its block (give --algorithm object)");
+  }
+  if (app.count("--exchange") > 0) {
+    o.warnings.push_back(
+        "--exchange has no effect with --algorithm image (bricks travel in one point-to-point "
+        "exchange)");
+  }
+}
+
 std::string str(float v) {
   std::ostringstream s;
   s << v;
@@ -333,6 +384,16 @@ ParseResult parse_options(int argc, const char* const* argv) {
                  "pixel format of the redistribution and the gather: float32 (16 B/px, lossless) | "
                  "half (8 B/px) | unorm8 (4 B/px)")
       ->capture_default_str();
+  std::string algorithm = "object";
+  app.add_option("--algorithm", algorithm,
+                 "object (render the rank's block, redistribute and composite pixels) | image "
+                 "(render whole rays for the rank's screen tiles, fetching the bricks they meet)")
+      ->capture_default_str();
+  std::string cache = "0";
+  app.add_option("--cache", cache,
+                 "with --algorithm image: bytes of fetched bricks each rank keeps across frames, "
+                 "least recently used evicted first (0 = none)")
+      ->capture_default_str();
   app.add_flag("--emulate-network", o.emulate_network,
                "hold each exchange until the routed mesh model's time for its bytes has passed");
   app.add_flag("--redistribution-only", o.redistribution_only,
@@ -407,7 +468,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
         "--threads"}},
       {"Compositing",
        {"--blocks", "--composite", "--sparse", "--region", "--assign", "--seed", "--exchange",
-        "--wire", "--redistribution-only"}},
+        "--wire", "--redistribution-only", "--algorithm", "--cache"}},
       {"Network and timing",
        {"--mesh", "--topology", "--link-mbps", "--node-channel-mbps", "--hop-latency-us",
         "--message-overhead-us", "--receive-overhead-us", "--network-time", "--emulate-network",
@@ -627,6 +688,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
   o.exchange = naming_option("--exchange", [&] { return parse_exchange_method(exchange); });
   o.composite = naming_option("--composite", [&] { return parse_composite_choice(composite); });
   o.topology = parse_topology(topology);
+  check_algorithm(app, algorithm, cache, o);
   // Bounded so that the modelled times stay finite and --emulate-network's hold is a real wait
   // (a latency of 1e300 us would overflow the sleep and skip it): 1 kB/s to 1 PB/s, up to 1 s.
   const auto bandwidth = [&](double mbps, const char* option) {

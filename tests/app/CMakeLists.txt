@@ -3,6 +3,10 @@
 # Options: defaults, where each value lands, every bad value refused with one line; frame paths.
 deltacast_add_unit_test(NAME options_test SOURCES options_test.cpp LIBS deltacast::app)
 
+# Image partition's brick cache against an independent count.
+deltacast_add_unit_test(NAME image_partition_test SOURCES image_partition_test.cpp
+                        LIBS deltacast::app)
+
 # Per-frame reduction, emulated time and the report formats.
 deltacast_add_unit_test(NAME frame_stats_test SOURCES frame_stats_test.cpp
                         LIBS deltacast::app nlohmann_json::nlohmann_json)

@@ -121,10 +121,13 @@ OPTION_CASES = [Case("option" + opt.replace("-", "_"), [opt, value], expect=[opt
     ("--exchange", "smoke-signals"), ("--shininess", "0"), ("--opacity-unit", "0"),
     ("--hop-latency-us", "-1"), ("--node-channel-mbps", "0"), ("--receive-overhead-us", "-1"),
     ("--node", "i960"), ("--composite", "radix-2"),
-    ("--sparse", "yes")]]
+    ("--sparse", "yes"), ("--algorithm", "hybrid"), ("--cache", "-1")]]
 
 BAD_CASES = FILE_CASES + OPTION_CASES + [
     Case("unknown_option", ["--bogus"], expect=["--bogus"]),
+    Case("image_partition_with_binary_swap",
+         ["--algorithm", "image", "--composite", "binary-swap"],
+         expect=["--composite binary-swap", "--algorithm image"]),
     Case("misspelled_option", ["--frams", "2"], expect=["--frams", "did you mean --frames?"]),
     Case("missing_value", ["--region"], expect=["--region"]),
     Case("blocks_product", ["--blocks", "3,1,1"], expect=["--blocks 3,1,1"]),

@@ -293,6 +293,39 @@ TEST(ParseOptions, Redistribution) {
   EXPECT_EQ(region_side_px(automatic, 216), 4);
 }
 
+TEST(ParseOptions, Algorithm) {
+  EXPECT_EQ(parse_ok({}).algorithm, Algorithm::Object);
+  EXPECT_EQ(parse_ok({}).cache_bytes, 0u);
+  const Options o = parse_ok({"--algorithm", "image", "--cache", "18446744073709551615"});
+  EXPECT_EQ(o.algorithm, Algorithm::Image);
+  EXPECT_EQ(o.cache_bytes, 18446744073709551615u);
+  EXPECT_TRUE(o.warnings.empty());
+  // Options the other algorithm has no use for: a warning line each.
+  const Options cache_only = parse_ok({"--cache", "1000"});
+  ASSERT_EQ(cache_only.warnings.size(), 1u);
+  expect_mentions(cache_only.warnings[0], {"--cache", "no effect", "--algorithm object"});
+  const Options exchange = parse_ok({"--algorithm", "image", "--exchange", "alltoallv"});
+  ASSERT_EQ(exchange.warnings.size(), 1u);
+  expect_mentions(exchange.warnings[0], {"--exchange", "no effect", "--algorithm image"});
+}
+
+TEST(ParseOptionsErrors, Algorithm) {
+  expect_mentions(error_of({"--algorithm", "hybrid"}),
+                  {"--algorithm", "hybrid", "object or image"});
+  for (const char* bad : {"-1", "1e6", "12kB", "", "18446744073709551616"}) {
+    expect_mentions(error_of({"--algorithm", "image", "--cache", bad}),
+                    {"--cache", "whole number of bytes"});
+  }
+  expect_mentions(error_of({"--algorithm", "image", "--composite", "binary-swap"}),
+                  {"--composite binary-swap", "--algorithm image", "--composite direct"});
+  expect_mentions(error_of({"--algorithm", "image", "--redistribution-only"}),
+                  {"--redistribution-only", "--algorithm image"});
+  expect_mentions(error_of({"--algorithm", "image", "--adaptive", "on"}),
+                  {"--adaptive on", "--algorithm image", "--adaptive off"});
+  expect_mentions(error_of({"--algorithm", "image", "--dump-local", "somewhere"}),
+                  {"--dump-local", "--algorithm image"});
+}
+
 TEST(ParseOptions, VirtualDelta) {
   const Options o =
       parse_ok({"--mesh", "4x8", "--topology", "torus", "--link-mbps", "50", "--hop-latency-us",
@@ -394,6 +427,8 @@ TEST(ParseOptions, HelpListsEveryOption) {
                                "--seed",
                                "--exchange",
                                "--redistribution-only",
+                               "--algorithm",
+                               "--cache",
                                "--mesh",
                                "--topology",
                                "--link-mbps",

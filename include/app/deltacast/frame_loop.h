@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "deltacast/communicator.h"
 #include "deltacast/frame_stats.h"
 #include "deltacast/grid.h"
+#include "deltacast/image_partition.h"
 #include "deltacast/mesh.h"
 #include "deltacast/min_max_octree.h"
 #include "deltacast/options.h"
@@ -101,6 +103,7 @@ class FramePipeline {
   std::vector<int> owner_;
   std::vector<int> mine_;
   MeshShape mesh_;
+  std::unique_ptr<ImagePartition> image_;  // --algorithm image
 
   // With --emulate-network: waits until `seconds` after `start_wall_s` (wall clock), where
   // `seconds` is the sum over `rounds` of the routed prediction for each round's bytes_to of every
@@ -110,6 +113,11 @@ class FramePipeline {
   // redistribution phase; the merges' time and counts are the composite phase's) and the gather
   // of the parts.
   void swap_and_gather(const Camera& camera, const LocalImage& local, FrameResult& result);
+  // --algorithm image: the bricks fetched (timed as the redistribution), the tiles rendered.
+  std::vector<Fragment> fetch_and_render_tiles(const Camera& camera, FrameResult& result);
+  // Direct compositing of this rank's regions from `fragments` and the gather of the frame.
+  void composite_and_gather(const Camera& camera, const std::vector<Fragment>& fragments,
+                            FrameResult& result);
   std::vector<int> visibility_ranks(const Camera& camera) const;
   FragmentEncoding encoding() const {
     return options_.sparse ? FragmentEncoding::Sparse : FragmentEncoding::Dense;

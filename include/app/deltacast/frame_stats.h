@@ -42,6 +42,11 @@ struct RankFrameRecord {
   std::uint64_t gather_packed_px = 0;  // composited pixels packed for the gather
   std::uint64_t gather_bytes = 0;      // sent to the root by the gather
   std::uint64_t peak_rss_bytes = 0;    // the rank's process peak resident set size so far
+  // --algorithm image: bricks the rank's tiles need (its own included), bricks it fetched, and
+  // bytes of fetched bricks its cache holds after the frame.
+  std::uint64_t bricks_needed = 0;
+  std::uint64_t bricks_fetched = 0;
+  std::uint64_t cache_bytes = 0;
   // Compute seconds charged to each phase by the node model (charged_compute_s): the thread CPU
   // time with --node host, else the phase's counts priced (render and composite; the network
   // phases' packing is counted in those two, so they are charged 0).

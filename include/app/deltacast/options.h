@@ -29,6 +29,11 @@ enum class ExrPixelType { Half, Float };
 enum class ReportFormat { Json, Csv };
 // Which clock prices the network phases of the emulated frame time.
 enum class NetworkTime { Auto, Measured, Routed };
+// The paper's two classes of parallel algorithm (Sec. 4): object partition (each rank renders
+// its block, pixels are redistributed and composited) or image partition (each rank renders whole
+// rays for its screen tiles, bricks of the volume are redistributed; image_partition.h).
+enum class Algorithm { Object, Image };
+
 // Where the transfer function comes from: the built-in one, a preset (--tf NAME) or a file.
 enum class TfSource { BuiltIn, Preset, File };
 
@@ -69,6 +74,8 @@ struct Options {
   bool sparse =
       false;  // --sparse: fragments, swap messages and the gather carry active pixels only
   bool redistribution_only = false;
+  Algorithm algorithm = Algorithm::Object;  // --algorithm
+  std::uint64_t cache_bytes = 0;            // --cache: fetched bricks kept across frames (image)
   // Virtual Delta
   std::string mesh_text = "auto";
   Topology topology = Topology::Mesh;
