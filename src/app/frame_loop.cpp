@@ -574,6 +574,11 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
       reports.push_back(
           reduce_frame(frame, records, traffic, mesh, options.machine, source, rounds));
       reports.back().node_model = options.node.name;
+      if (options.algorithm == Algorithm::Image) {
+        const glm::dvec3 dims(pipeline.scene().grid.dims);
+        image_partition_model(reports.back(), dims.x * dims.y * dims.z * sizeof(float),
+                              options.cache_bytes, ranks, options.machine);
+      }
       clear_progress();
       if (!options.quiet) print_frame_row(out, reports.back(), frame == 0);
       if (!options.redistribution_only && !options.no_output) {

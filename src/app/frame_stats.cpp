@@ -119,6 +119,9 @@ FrameReport reduce_frame(int frame, const std::vector<RankFrameRecord>& records,
     f.over_px += rec.over_px;
     f.gather_packed_px += rec.gather_packed_px;
     f.gather_bytes += rec.gather_bytes;
+    f.bricks_needed += rec.bricks_needed;
+    f.bricks_fetched += rec.bricks_fetched;
+    f.cache_bytes += rec.cache_bytes;
     f.peak_rss_bytes_by_rank.push_back(rec.peak_rss_bytes);
     f.render_counts_by_rank.push_back(render_counts(rec));
     f.composite_counts_by_rank.push_back(composite_counts(rec));

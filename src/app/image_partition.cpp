@@ -8,6 +8,19 @@
 
 namespace deltacast {
 
+void image_partition_model(FrameReport& report, double volume_bytes, std::uint64_t cache_bytes,
+                           int ranks, const MachineParams& machine) {
+  const double n = ranks;
+  report.image_partition = true;
+  report.volume_bytes = volume_bytes;
+  report.replication = volume_bytes > 0.0
+                           ? std::min(n, 1.0 + n * static_cast<double>(cache_bytes) / volume_bytes)
+                           : n;
+  report.eq5_bytes = image_partition_bytes(volume_bytes, report.replication, n);
+  report.eq6_s = image_partition_time_2d_s(report.eq5_bytes, n, machine.link_bytes_per_s);
+  report.eq7_s = image_partition_time_3d_s(report.eq5_bytes, n, machine.link_bytes_per_s);
+}
+
 std::vector<int> BrickLru::missing(std::span<const int> need, int home) const {
   std::vector<int> out;
   for (const int b : need) {

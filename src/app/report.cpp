@@ -54,7 +54,11 @@ void print_run_header(std::ostream& out, const Options& o, const BlockGrid& bloc
       << blocks.counts.y << "x" << blocks.counts.z << " of " << o.volume << " (" << o.dims.x << "x"
       << o.dims.y << "x" << o.dims.z << "), image " << o.camera.width_px << "x"
       << o.camera.height_px << ", mode " << mode_name(o) << "\n";
-  if (o.composite.scheme == CompositeScheme::Direct) {
+  if (o.algorithm == Algorithm::Image) {
+    out << "  image partition: tiles " << region_side_px(o, ranks) << " px"
+        << (o.region_px > 0 ? "" : " (auto)") << ", " << to_string(o.assignment)
+        << " assignment, bricks = blocks, cache " << o.cache_bytes << " bytes per rank";
+  } else if (o.composite.scheme == CompositeScheme::Direct) {
     out << "  direct compositing: regions " << region_side_px(o, ranks) << " px"
         << (o.region_px > 0 ? "" : " (auto)") << ", " << to_string(o.assignment) << " assignment, "
         << to_string(o.exchange) << " exchange";
@@ -107,6 +111,17 @@ void print_frame_row(std::ostream& out, const FrameReport& f, bool with_header) 
                 1e3 * f.redistribution.formula_s, 1e3 * f.redistribution.routed_s, f.emulated_fps(),
                 f.wall_fps());
   out << line;
+  // Image partition: the bricks under the frame's row (its MB sent), beside eqs. 5-7.
+  if (f.image_partition) {
+    std::snprintf(line, sizeof line,
+                  "      bricks %5llu fetched of %5llu needed, caches hold %9.3f MB | eq. 5 m "
+                  "%8.3f MB (r %.2f), eq. 6 %9.3f ms, eq. 7 %9.3f ms\n",
+                  static_cast<unsigned long long>(f.bricks_fetched),
+                  static_cast<unsigned long long>(f.bricks_needed),
+                  static_cast<double>(f.cache_bytes) / 1e6, f.eq5_bytes / 1e6, f.replication,
+                  1e3 * f.eq6_s, 1e3 * f.eq7_s);
+    out << line;
+  }
   // A multi-round composite: each round under the frame's row, the row's figures their sums.
   for (std::size_t k = 0; k < f.rounds.size(); ++k) {
     const RedistributionPrediction& p = f.rounds[k];
@@ -186,6 +201,8 @@ std::string report_json(const Options& o, const std::vector<FrameReport>& frames
   j["exchange"] = std::string(to_string(o.exchange));
   j["composite"] = to_string(resolved_composite(o.composite, ranks));
   j["sparse"] = o.sparse;
+  j["algorithm"] = o.algorithm == Algorithm::Image ? "image" : "object";
+  j["cache_bytes"] = o.cache_bytes;
   j["mesh"] = to_string(mesh);
   j["machine"] = {{"link_bytes_per_s", o.machine.link_bytes_per_s},
                   {"hop_latency_s", o.machine.hop_latency_s},
@@ -277,6 +294,16 @@ std::string report_json(const Options& o, const std::vector<FrameReport>& frames
       rj["messages"] = round.traffic.message_count;
       fj["composite_rounds"].push_back(rj);
     }
+    if (f.image_partition) {
+      fj["image_partition"] = {{"bricks_needed", f.bricks_needed},
+                               {"bricks_fetched", f.bricks_fetched},
+                               {"cache_held_bytes", f.cache_bytes},
+                               {"volume_bytes", f.volume_bytes},
+                               {"replication", f.replication},
+                               {"eq5_bytes", f.eq5_bytes},
+                               {"eq6_s", f.eq6_s},
+                               {"eq7_s", f.eq7_s}};
+    }
     fj["network_time_source"] = source_name(f.source);
     fj["emulated_s"] = f.emulated_s;
     fj["emulated_fps"] = f.emulated_fps();
@@ -304,7 +331,7 @@ std::string report_csv(const std::vector<FrameReport>& frames) {
        "render_charged_max_s,composite_charged_min_s,composite_charged_mean_s,"
        "composite_charged_max_s,shadings,interpolated_px,packed_px,unpacked_px,over_px,"
        "gather_packed_px,round_bytes,round_messages,round_busiest_link_bytes,round_formula_s,"
-       "round_routed_s\n";
+       "round_routed_s,bricks_needed,bricks_fetched,cache_held_bytes,eq5_bytes,eq6_s,eq7_s\n";
   s.precision(9);
   for (const FrameReport& f : frames) {
     s << f.frame << "," << f.ranks;
@@ -337,6 +364,13 @@ std::string report_csv(const std::vector<FrameReport>& frames) {
     rounds([](const RedistributionPrediction& p) { return p.traffic.busiest_link_bytes; });
     rounds([](const RedistributionPrediction& p) { return p.formula_s; });
     rounds([](const RedistributionPrediction& p) { return p.routed_s; });
+    // Image partition's bricks and eqs. 5-7 (empty for object partition).
+    if (f.image_partition) {
+      s << "," << f.bricks_needed << "," << f.bricks_fetched << "," << f.cache_bytes << ","
+        << f.eq5_bytes << "," << f.eq6_s << "," << f.eq7_s;
+    } else {
+      s << ",,,,,,";
+    }
     s << "\n";
   }
   return s.str();

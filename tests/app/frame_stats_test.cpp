@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "deltacast/image_partition.h"
 #include "deltacast/report.h"
 
 namespace deltacast {
@@ -162,6 +163,37 @@ TEST(FrameStats, ACostModelChargesTheCountsAndTheEmulatedTimeUsesThem) {
   ASSERT_EQ(f.render_counts_by_rank.size(), 3u);
   EXPECT_EQ(f.render_counts_by_rank[1].samples, 2000u);
   EXPECT_EQ(f.composite_counts_by_rank[2].unpacked_px, 300u);
+}
+
+// Image partition: the bricks summed over ranks, eqs. 5-7 in the JSON and the CSV's last columns.
+TEST(Report, ImagePartitionBricksAndEqFive) {
+  const MeshShape mesh = near_square_mesh(3, Topology::Mesh);
+  std::vector<RankFrameRecord> records = three_ranks();
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    records[i].bricks_needed = 3;
+    records[i].bricks_fetched = i;
+    records[i].cache_bytes = 100 * i;
+  }
+  std::vector<FrameReport> frames{reduce_frame(0, records, ring_traffic(), mesh, MachineParams{},
+                                               RedistributionSource::Routed)};
+  EXPECT_EQ(frames[0].bricks_needed, 9u);
+  EXPECT_EQ(frames[0].bricks_fetched, 3u);
+  EXPECT_EQ(frames[0].cache_bytes, 300u);
+  EXPECT_FALSE(frames[0].image_partition);
+  image_partition_model(frames[0], 3000.0, 500, 3, MachineParams{});
+  Options options;
+  options.algorithm = Algorithm::Image;
+  const auto j = nlohmann::json::parse(report_json(options, frames, mesh));
+  EXPECT_EQ(j["algorithm"], "image");
+  EXPECT_EQ(j["frames"][0]["image_partition"]["bricks_fetched"], 3);
+  EXPECT_DOUBLE_EQ(j["frames"][0]["image_partition"]["replication"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(j["frames"][0]["image_partition"]["eq5_bytes"].get<double>(), 1500.0);
+  const std::string csv = report_csv(frames);
+  const std::string header = csv.substr(0, csv.find('\n'));
+  const std::string row = csv.substr(csv.find('\n') + 1);
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(row.begin(), row.end(), ','));
+  EXPECT_NE(header.find(",eq5_bytes,"), std::string::npos);
+  EXPECT_NE(row.find(",9,3,300,1500,"), std::string::npos) << row;
 }
 
 TEST(Report, JsonAndCsvCarryEveryFrame) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <random>
@@ -120,6 +121,35 @@ TEST(BrickLru, EvictsTheLeastRecentlyUsed) {
   EXPECT_TRUE(lru.holds(1) && lru.holds(3) && lru.holds(4) && !lru.holds(2));
   const std::vector<int> need{1, 2, 3, 9};
   EXPECT_EQ(lru.missing(need, 9), std::vector<int>{2});
+}
+
+}  // namespace
+}  // namespace deltacast
+
+namespace deltacast {
+namespace {
+
+TEST(ImagePartitionModel, EqFiveForTheRunsCache) {
+  const MachineParams machine;
+  const double d = 8e6;
+  FrameReport none;
+  image_partition_model(none, d, 0, 8, machine);
+  EXPECT_TRUE(none.image_partition);
+  EXPECT_DOUBLE_EQ(none.replication, 1.0);
+  EXPECT_DOUBLE_EQ(none.eq5_bytes, d - d / 8);
+  EXPECT_DOUBLE_EQ(none.eq6_s, none.eq5_bytes / (1.2 * std::sqrt(8.0) * machine.link_bytes_per_s));
+  EXPECT_DOUBLE_EQ(none.eq7_s,
+                   none.eq5_bytes / (1.2 * std::pow(8.0, 2.0 / 3.0) * machine.link_bytes_per_s));
+  // Each node holds its eighth and a cache of another eighth: r = 2.
+  FrameReport some;
+  image_partition_model(some, d, 1'000'000, 8, machine);
+  EXPECT_DOUBLE_EQ(some.replication, 2.0);
+  EXPECT_DOUBLE_EQ(some.eq5_bytes, d - 2 * d / 8);
+  // A cache of the whole volume replicates it on every node: nothing moves.
+  FrameReport all;
+  image_partition_model(all, d, 8'000'000, 8, machine);
+  EXPECT_DOUBLE_EQ(all.replication, 8.0);
+  EXPECT_DOUBLE_EQ(all.eq5_bytes, 0.0);
 }
 
 }  // namespace

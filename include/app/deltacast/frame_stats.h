@@ -103,6 +103,16 @@ struct FrameReport {
   // which run one after another.
   std::vector<RedistributionPrediction> rounds;
   RedistributionSource source = RedistributionSource::Routed;
+  // --algorithm image: the bricks over ranks (needed, fetched, and the fetched bytes held in the
+  // caches after the frame), and the paper's eqs. 5-7 for the run's d, r and n, which
+  // image_partition_model() fills in (image_partition.h).
+  bool image_partition = false;
+  std::uint64_t bricks_needed = 0, bricks_fetched = 0, cache_bytes = 0;
+  double volume_bytes = 0.0;  // d: every voxel as float32, as bricks travel
+  double replication = 1.0;   // r = min(n, 1 + n * cache / d): each node's block plus its cache
+  double eq5_bytes = 0.0;     // m = d - r d / n
+  double eq6_s = 0.0;         // m / (1.2 n^(1/2) c), 2D mesh
+  double eq7_s = 0.0;         // m / (1.2 n^(2/3) c), 3D mesh
   double emulated_s = 0.0;
   double emulated_fps() const { return emulated_s > 0.0 ? 1.0 / emulated_s : 0.0; }
   double wall_fps() const { return frame_wall_s > 0.0 ? 1.0 / frame_wall_s : 0.0; }

@@ -15,14 +15,22 @@
 #include "deltacast/block_decomposition.h"
 #include "deltacast/camera.h"
 #include "deltacast/communicator.h"
+#include "deltacast/frame_stats.h"
 #include "deltacast/image.h"
 #include "deltacast/min_max_octree.h"
+#include "deltacast/network_model.h"
 #include "deltacast/ray_caster.h"
 #include "deltacast/regions.h"
 #include "deltacast/voxel_block.h"
 #include "deltacast/wire_format.h"
 
 namespace deltacast {
+
+// Marks `report` as an image-partition frame and fills in the paper's eqs. 5-7 for a volume of
+// `volume_bytes` (d), caches of `cache_bytes` per rank and `ranks` nodes (n): r = min(n, 1 + n C /
+// d), each node holding its own block (d / n) and up to C of others'.
+void image_partition_model(FrameReport& report, double volume_bytes, std::uint64_t cache_bytes,
+                           int ranks, const MachineParams& machine);
 
 // The bookkeeping of a brick cache of `capacity` bytes: which fetched bricks are held, in order of
 // last use. A frame asks missing() for the bricks to fetch, then use() every brick it renders
