@@ -16,9 +16,11 @@
 #include <vector>
 
 #include "deltacast/block_decomposition.h"
+#include "deltacast/brick_need.h"
 #include "deltacast/camera.h"
 #include "deltacast/frame_loop.h"
 #include "deltacast/ray_caster.h"
+#include "deltacast/regions.h"
 #include "deltacast/wire_format.h"
 
 namespace deltacast {
@@ -220,6 +222,26 @@ MemoryNeed estimate_rank_memory(const Options& o, int rank, int ranks) {
   const CameraSpec start = resolve_camera(o, o.grid);
   const int cameras = std::min(o.frames, kCamerasSampled);
   std::uint64_t own_px = 0, all_px = 0, max_px = 0;
+  // --algorithm image: the bricks this rank's tiles may need at once (each with its octree) and
+  // their fragments, by the conservative rectangles, largest over the same cameras.
+  const bool image = o.algorithm == Algorithm::Image;
+  std::vector<Rect> tiles;
+  std::uint64_t tiles_px = 0, bricks_bytes = 0, fragments_px = 0;
+  std::vector<bool> ever(static_cast<std::size_t>(ranks), false);  // needed by a sampled camera
+  const auto brick_bytes = [&](int b) {
+    return static_cast<std::uint64_t>(
+        static_cast<double>(blocks.stored(b, ghost_voxels(o.render)).count()) *
+        (sizeof(float) + kOctreeBytesPerVoxel));
+  };
+  if (image) {
+    const RegionGrid regions =
+        make_region_grid(start.width_px, start.height_px, region_side_px(o, ranks));
+    const std::vector<int> owner = assign_regions(regions, ranks, o.assignment, o.seed);
+    for (const int region : regions_of(owner, rank)) {
+      tiles.push_back(regions.rect(region));
+      tiles_px += u64(tiles.back().area());
+    }
+  }
   for (int i = 0; i < cameras; ++i) {
     const int frame =
         cameras == o.frames
@@ -241,6 +263,25 @@ MemoryNeed estimate_rank_memory(const Options& o, int rank, int ranks) {
       if (b == rank) own_px = std::max(own_px, px);
     }
     all_px = std::max(all_px, sum);
+    if (image) {
+      const std::vector<int> bricks = bricks_by_rect(camera, o.grid, blocks, tiles);
+      std::uint64_t bytes = 0;
+      for (const int b : bricks) {
+        if (b != rank) bytes += brick_bytes(b);
+        ever[static_cast<std::size_t>(b)] = b != rank;
+      }
+      bricks_bytes = std::max(bricks_bytes, bytes);
+      fragments_px = std::max(fragments_px, tiles_px * bricks.size());
+    }
+  }
+  if (image) {
+    // The frame's bricks and those the cache keeps from earlier frames, which are bricks some
+    // frame needed.
+    std::uint64_t ever_bytes = 0;
+    for (int b = 0; b < ranks; ++b) {
+      if (ever[static_cast<std::size_t>(b)]) ever_bytes += brick_bytes(b);
+    }
+    need.block_bytes += std::min(bricks_bytes + o.cache_bytes, ever_bytes);
   }
   const std::uint64_t screen_px = u64(std::int64_t{o.camera.width_px} * o.camera.height_px);
   const std::uint64_t wire = wire_pixel_bytes(o.wire_format);
@@ -254,7 +295,8 @@ MemoryNeed estimate_rank_memory(const Options& o, int rank, int ranks) {
     images = own_px * (kRgbaBytes + kMaskBytesPx) +
              swap_round_bytes(o, ranks, own_px, max_px, screen_px);
   }
-  if (!o.dump_local_dir.empty()) images += own_px * 8;  // the local EXR's half copy
+  if (!o.dump_local_dir.empty()) images += own_px * 8;              // the local EXR's half copy
+  if (image) images += fragments_px * (kRgbaBytes + kMaskBytesPx);  // the tiles' fragments
   if (rank == kRoot && !o.redistribution_only) {
     images += screen_px * (kRgbaBytes + receive_px_bytes(o));  // the frame and its wire buffer
     if (!o.no_output && o.exr_type == ExrPixelType::Half) images += screen_px * 8;

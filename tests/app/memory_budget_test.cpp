@@ -35,6 +35,30 @@ TEST(MemoryBudget, BlockIsItsStoredVoxelsAsFloatPlusTheOctree) {
   EXPECT_LE(need.block_bytes, stored * 5);  // the octree adds well under a byte per voxel
 }
 
+// Image partition holds the bricks its tiles need besides its own block, and what the cache
+// keeps of the bricks some frame needs.
+TEST(MemoryBudget, ImagePartitionAddsTheBricksAndTheCache) {
+  Options o = options_for(64, 128, 128);
+  const int ranks = 8;
+  const BlockGrid blocks = make_block_grid(o.dims, default_block_counts(o.dims, ranks));
+  std::uint64_t others = 0;
+  for (int b = 1; b < ranks; ++b) {
+    others += static_cast<std::uint64_t>(blocks.stored(b, ghost_voxels(o.render)).count()) * 4;
+  }
+  o.frames = 36;
+  o.orbit_deg = 10.0f;
+  o.assignment = Assignment::Contiguous;
+  const MemoryNeed object = estimate_rank_memory(o, 0, ranks);
+  o.algorithm = Algorithm::Image;
+  const MemoryNeed none = estimate_rank_memory(o, 0, ranks);
+  EXPECT_GT(none.block_bytes, object.block_bytes);
+  EXPECT_LE(none.block_bytes, object.block_bytes + others * 5 / 4);
+  o.cache_bytes = 1ull << 40;
+  const MemoryNeed whole = estimate_rank_memory(o, 0, ranks);
+  EXPECT_GT(whole.block_bytes, none.block_bytes);
+  EXPECT_LE(whole.block_bytes, object.block_bytes + others * 5 / 4);
+}
+
 TEST(MemoryBudget, ImagesGrowWithThePixelsAndTheRootHoldsTheFrame) {
   const Options small = options_for(32, 256, 256);
   const Options large = options_for(32, 1024, 1024);

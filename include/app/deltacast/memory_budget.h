@@ -6,9 +6,11 @@
 // mask, the packed fragments sent, the fragments received for the rank's regions (every block's
 // rectangle shared out over the ranks), the composited regions (with binary swap or radix-k
 // instead: the largest round, a fold round taking the largest local image whole) and, on rank 0,
-// the gathered frame, its wire buffer and the EXR/PNG conversions. The process's fixed part (code,
-// the MPI library) is already in use when the limits are read, so the limits are what is left of
-// them.
+// the gathered frame, its wire buffer and the EXR/PNG conversions. With --algorithm image, also
+// the bricks (with their octrees) the rank's tiles may need at once by the blocks' bounding
+// rectangles, the bricks --cache may keep besides (at most those the sampled cameras' tiles
+// need), and the tiles' fragments. The process's fixed part (code, the MPI library) is already in
+// use when the limits are read, so the limits are what is left of them.
 //
 // Limits: RLIMIT_AS (address space, per process, less what is mapped now); and, shared by the
 // ranks of one machine, the cgroup memory limit (v2 memory.max or v1 memory.limit_in_bytes, less
