@@ -3,12 +3,26 @@
 deltacast_add_library(render INSTALL
   SOURCES
     adaptive_sampling.cpp
+    block_caster.cpp
+    block_renderer.cpp
     brick_need.cpp
     camera.cpp
+    cell_sampler.cpp
     contribution_mask.cpp
+    dvr_kernels.cpp
+    dvr_kernels_avx2.cpp
+    iso_kernels.cpp
     min_max_octree.cpp
-    ray_caster.cpp
+    octree_skip.cpp
     sample_range.cpp
     transfer_function.cpp
   PUBLIC deltacast::volume glm::glm
   PRIVATE Threads::Threads)
+
+# The eight-lane dvr kernel alone is compiled for AVX2 (and not FMA, which would change the bits);
+# the caster calls it only on processors that have AVX2, so one binary runs everywhere. Elsewhere
+# the file compiles to nothing (DELTACAST_WIDE_LANES, block_caster.h).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND
+   CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(dvr_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+endif()

@@ -1,5 +1,8 @@
 // Internal to deltacast::render: the caster of one block's rays, shared by full and adaptive
-// image sampling. Everything here is read-only once built, so threads share one BlockCaster.
+// image sampling. Everything here is read-only once built, so threads share one BlockCaster. Its
+// members are defined by concern: block_caster.cpp (set-up and the dispatch of a ray),
+// octree_skip.cpp (skip tables, skip_end), dvr_kernels.cpp and dvr_kernels_avx2.cpp (dvr),
+// iso_kernels.cpp (iso, refinement and shading).
 #pragma once
 
 #include <algorithm>
@@ -14,6 +17,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "cell_sampler.h"
 #include "deltacast/camera.h"
 #include "deltacast/grid.h"
 #include "deltacast/image.h"
@@ -26,15 +30,6 @@
 
 namespace deltacast::detail {
 
-#if defined(__SSE2__)
-// The low 32 bits of a * b per lane, for b the same in every lane (SSE2 has no pmulld).
-inline __m128i mul32(__m128i a, __m128i b) {
-  const __m128i even = _mm_mul_epu32(a, b), odd = _mm_mul_epu32(_mm_srli_epi64(a, 32), b);
-  return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)),
-                            _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
-}
-#endif
-
 // Everything about one ray that does not depend on the block, computed the same way by every
 // block so that sample positions agree bit for bit (sample_range.h).
 struct RaySetup : SampleRay {
@@ -46,303 +41,15 @@ struct RaySetup : SampleRay {
 
 bool setup_ray(const Ray& ray, const GridInfo& grid, float dt, RaySetup* out);
 
-// Trilinear reads of a VoxelBlock in the form the inner loop wants: the cell and fraction of a
-// position are found once and serve both the octree lookup and the read. Values equal
-// VoxelBlock::sample_index bit for bit (same clamping, same order of operations).
-class CellSampler {
- public:
-  explicit CellSampler(const VoxelBlock& voxels);
-
-  // A position's cell (global index) and the fraction within it, per axis.
-  struct Cell {
-    int x, y, z;
-    float fx, fy, fz;
-  };
-
-  Cell locate(float ux, float uy, float uz) const {
-    // c >= 0, so truncation is floor.
-    const float cx = std::min(std::max(ux, 0.0f), hi_x_);
-    const float cy = std::min(std::max(uy, 0.0f), hi_y_);
-    const float cz = std::min(std::max(uz, 0.0f), hi_z_);
-    Cell c;
-    c.x = std::min(static_cast<int>(cx), cap_x_);
-    c.y = std::min(static_cast<int>(cy), cap_y_);
-    c.z = std::min(static_cast<int>(cz), cap_z_);
-    c.fx = cx - static_cast<float>(c.x);
-    c.fy = cy - static_cast<float>(c.y);
-    c.fz = cz - static_cast<float>(c.z);
-    return c;
-  }
-
-#if defined(__SSE2__)
-  // The same as locate(u.x, u.y, u.z) (lane 3 ignored), with the per-axis work done at once:
-  // max/min in the operand order that matches std::max/std::min for every input, and the cap
-  // applied to the truncated cell in float, where every value involved is an exact integer.
-  Cell locate(__m128 u) const {
-    const __m128 c = _mm_min_ps(hi4_, _mm_max_ps(_mm_setzero_ps(), u));
-    const __m128 i = _mm_min_ps(cap4_, _mm_cvtepi32_ps(_mm_cvttps_epi32(c)));
-    const __m128 f = _mm_sub_ps(c, i);
-    const __m128i n = _mm_cvttps_epi32(i);
-    Cell out;
-    out.x = _mm_cvtsi128_si32(n);
-    out.y = _mm_cvtsi128_si32(_mm_shuffle_epi32(n, 0x55));
-    out.z = _mm_cvtsi128_si32(_mm_shuffle_epi32(n, 0xaa));
-    out.fx = _mm_cvtss_f32(f);
-    out.fy = _mm_cvtss_f32(_mm_shuffle_ps(f, f, 0x55));
-    out.fz = _mm_cvtss_f32(_mm_movehl_ps(f, f));
-    return out;
-  }
-#endif
-
-#if defined(__SSE2__)
-  // The same cell as locate(u), kept in vector registers for the inner loops: the cell's global
-  // index in lanes 0-2 of `cell` (lane 3 zero) and the fraction in lanes 0-2 of `frac`.
-  void locate_lanes(__m128 u, __m128i* cell, __m128* frac) const {
-    const __m128 c = _mm_min_ps(hi4_, _mm_max_ps(_mm_setzero_ps(), u));
-    const __m128 i = _mm_min_ps(cap4_, _mm_cvtepi32_ps(_mm_cvttps_epi32(c)));
-    *frac = _mm_sub_ps(c, i);
-    *cell = _mm_cvttps_epi32(i);
-  }
-
-  // True when a cell's two x corners are adjacent floats (dims.x >= 2), what read_lanes needs.
-  bool pairs() const {
-    return dx_ == 1;
-  }
-
-  // read() of the cell from locate_lanes, in lane 0, bit for bit: the four x interpolations in
-  // one register, then the two y ones, then z, each lane doing read()'s operations in its order.
-  // Requires pairs().
-  __m128 read_lanes(__m128i cell, __m128 frac) const {
-    const std::ptrdiff_t x = _mm_cvtsi128_si32(cell);
-    const std::ptrdiff_t y = _mm_cvtsi128_si32(_mm_shuffle_epi32(cell, 0x55));
-    const std::ptrdiff_t z = _mm_cvtsi128_si32(_mm_shuffle_epi32(cell, 0xaa));
-    const float* p = base_ + (offset0_ + x + y * sy_ + z * sz_);
-    // Corner pairs (x, x + 1) of the rows (y, z), (y + 1, z), (y, z + 1), (y + 1, z + 1).
-    const __m128 r0 =
-        _mm_loadh_pi(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))),
-                     reinterpret_cast<const __m64*>(p + dy_));
-    const __m128 r1 =
-        _mm_loadh_pi(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + dz_))),
-                     reinterpret_cast<const __m64*>(p + dz_ + dy_));
-    const __m128 lo = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c10 c01 c11 at x
-    const __m128 hi = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(3, 1, 3, 1));  // and at x + 1
-    const __m128 fx = _mm_shuffle_ps(frac, frac, 0x00);
-    const __m128 cx = _mm_add_ps(lo, _mm_mul_ps(fx, _mm_sub_ps(hi, lo)));
-    const __m128 y0 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c01
-    const __m128 y1 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(3, 1, 3, 1));  // c10 c11
-    const __m128 fy = _mm_shuffle_ps(frac, frac, 0x55);
-    const __m128 cy = _mm_add_ps(y0, _mm_mul_ps(fy, _mm_sub_ps(y1, y0)));  // c0 c1
-    const __m128 c1 = _mm_shuffle_ps(cy, cy, 0x55);
-    const __m128 fz = _mm_shuffle_ps(frac, frac, 0xaa);
-    return _mm_add_ss(cy, _mm_mul_ss(fz, _mm_sub_ss(c1, cy)));
-  }
-  // Four samples at once, sample j in lane j of every register (structure of arrays).
-  struct Cells4 {
-    __m128i x, y, z;    // the cell's global index per axis
-    __m128 fx, fy, fz;  // the fraction within it
-  };
-
-  // locate_lanes for four positions given per axis: lane j of each result is what locate_lanes
-  // gives for the position (ux, uy, uz) of lane j, by the same operations in the same order.
-  Cells4 locate4(__m128 ux, __m128 uy, __m128 uz) const {
-    Cells4 c;
-    locate_axis(ux, hi4_x_, cap4_x_, &c.x, &c.fx);
-    locate_axis(uy, hi4_y_, cap4_y_, &c.y, &c.fy);
-    locate_axis(uz, hi4_z_, cap4_z_, &c.z, &c.fz);
-    return c;
-  }
-
-  // True when read4 applies: pairs(), and every index inside the block fits 32 bits.
-  bool quads() const {
-    return pairs() && count_ < (std::ptrdiff_t{1} << 31);
-  }
-
-  // read_lanes for the four cells, lane j for cell j, bit for bit: the same interpolations of
-  // the same corner values in the same order, done for four cells at once. Requires quads() and
-  // every cell inside the block.
-  __m128 read4(const Cells4& c) const {
-    // The offset of each cell's corner from the block's first voxel, in 32 bits: the local
-    // coordinates are non-negative and the offset is below count_.
-    const __m128i w =
-        _mm_add_epi32(_mm_sub_epi32(c.y, lo4_y_), mul32(_mm_sub_epi32(c.z, lo4_z_), size4_y_));
-    const __m128i i = _mm_add_epi32(_mm_sub_epi32(c.x, lo4_x_), mul32(w, size4_x_));
-    alignas(16) std::int32_t at[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(at), i);
-    __m128 r0[4], r1[4];  // per cell: rows (y, z), (y + 1, z) and (y, z + 1), (y + 1, z + 1)
-    for (int j = 0; j < 4; ++j) {
-      const float* p = base_ + at[j];
-      r0[j] = _mm_loadh_pi(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))),
-                           reinterpret_cast<const __m64*>(p + dy_));
-      r1[j] =
-          _mm_loadh_pi(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + dz_))),
-                       reinterpret_cast<const __m64*>(p + dz_ + dy_));
-    }
-    // Per corner, the four cells' values: v000 v100 v010 v110, and v001 v101 v011 v111.
-    _MM_TRANSPOSE4_PS(r0[0], r0[1], r0[2], r0[3]);
-    _MM_TRANSPOSE4_PS(r1[0], r1[1], r1[2], r1[3]);
-    const auto lerp = [](__m128 f, __m128 a, __m128 b) {
-      return _mm_add_ps(a, _mm_mul_ps(f, _mm_sub_ps(b, a)));
-    };
-    const __m128 c00 = lerp(c.fx, r0[0], r0[1]), c10 = lerp(c.fx, r0[2], r0[3]);
-    const __m128 c01 = lerp(c.fx, r1[0], r1[1]), c11 = lerp(c.fx, r1[2], r1[3]);
-    const __m128 c0 = lerp(c.fy, c00, c10), c1 = lerp(c.fy, c01, c11);
-    return lerp(c.fz, c0, c1);
-  }
-#endif
-
-  // What vector code elsewhere needs to read the block as read4 does: the first voxel, the
-  // strides of y and z, the block's lo corner and size, and locate's clamp (hi) and cap per axis.
-  struct Layout {
-    const float* base;
-    std::int32_t dy, dz;
-    glm::ivec3 lo, size, cap;
-    glm::vec3 hi;
-  };
-  Layout layout() const {
-    return {base_, static_cast<std::int32_t>(dy_), static_cast<std::int32_t>(dz_), lo_,
-            size_, {cap_x_, cap_y_, cap_z_},       {hi_x_, hi_y_, hi_z_}};
-  }
-
-  float read(const Cell& c) const {
-    const float* p = base_ + (offset0_ + c.x + c.y * sy_ + c.z * sz_);
-    const float c00 = p[0] + c.fx * (p[dx_] - p[0]);
-    const float c10 = p[dy_] + c.fx * (p[dy_ + dx_] - p[dy_]);
-    const float c01 = p[dz_] + c.fx * (p[dz_ + dx_] - p[dz_]);
-    const float c11 = p[dz_ + dy_] + c.fx * (p[dz_ + dy_ + dx_] - p[dz_ + dy_]);
-    const float c0 = c00 + c.fy * (c10 - c00);
-    const float c1 = c01 + c.fy * (c11 - c01);
-    return c0 + c.fz * (c1 - c0);
-  }
-
-  // The gradient of the field at a located position, in index units and doubled (no 0.5): the
-  // trilinear interpolation, with the position's fractions, of every cell corner's central
-  // differences v[i + 1] - v[i - 1] along each axis, the neighbours' indices clamped to the volume.
-  // Inside the volume this is the central difference, one voxel either side, of the interpolated
-  // field itself (a shift by one voxel keeps the fractions); at its faces it is one-sided. Reads
-  // voxels from cell - 1 to cell + 2 on each axis.
-  glm::vec3 central_differences(const Cell& c) const {
-#if defined(__SSE2__)
-    if (c.x >= 1 && c.y >= 1 && c.z >= 1 && c.x + 3 <= dims_.x && c.y + 3 <= dims_.y &&
-        c.z + 3 <= dims_.z) {
-      return central_differences_inside(c);
-    }
-#endif
-    // Offsets of the voxels cell - 1 .. cell + 2 along each axis (index 1 is the cell's corner).
-    std::ptrdiff_t ox[4], oy[4], oz[4];
-    for (int i = 0; i < 4; ++i) {
-      ox[i] = std::clamp(c.x - 1 + i, 0, dims_.x - 1);
-      oy[i] = std::clamp(c.y - 1 + i, 0, dims_.y - 1) * sy_;
-      oz[i] = std::clamp(c.z - 1 + i, 0, dims_.z - 1) * sz_;
-    }
-    // A dims-1 axis has one corner (read() steps by 0 there): its second corner is its first.
-    if (dx_ == 0) ox[2] = ox[1];
-    if (dy_ == 0) oy[2] = oy[1];
-    if (dz_ == 0) oz[2] = oz[1];
-    const float* p = base_ + offset0_;
-    const auto v = [&](int i, int j, int k) { return p[ox[i] + oy[j] + oz[k]]; };
-    // Corner (a, b, d) of the cell, each 0 or 1, its differences along x, y and z.
-    float gx[8], gy[8], gz[8];
-    for (int n = 0; n < 8; ++n) {
-      const int a = 1 + (n & 1), b = 1 + ((n >> 1) & 1), d = 1 + (n >> 2);
-      gx[n] = v(a + 1, b, d) - v(a - 1, b, d);
-      gy[n] = v(a, b + 1, d) - v(a, b - 1, d);
-      gz[n] = v(a, b, d + 1) - v(a, b, d - 1);
-    }
-    const auto lerp = [&](const float* g) {
-      const float c00 = g[0] + c.fx * (g[1] - g[0]);
-      const float c10 = g[2] + c.fx * (g[3] - g[2]);
-      const float c01 = g[4] + c.fx * (g[5] - g[4]);
-      const float c11 = g[6] + c.fx * (g[7] - g[6]);
-      const float c0 = c00 + c.fy * (c10 - c00);
-      const float c1 = c01 + c.fy * (c11 - c01);
-      return c0 + c.fz * (c1 - c0);
-    };
-    return {lerp(gx), lerp(gy), lerp(gz)};
-  }
-
-#if defined(__SSE2__)
-  // central_differences for a cell whose neighbours are all inside the volume (no clamping), bit
-  // for bit: the same differences, each interpolated as read_lanes interpolates corner values.
-  glm::vec3 central_differences_inside(const Cell& c) const {
-    const float* p = base_ + (offset0_ + c.x + c.y * sy_ + c.z * sz_);
-    const std::ptrdiff_t y = sy_, z = sz_;
-    // The pair of voxels (x, x + 1) of a row.
-    const auto pairs = [](const float* a, const float* b) {
-      return _mm_loadh_pi(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(a))),
-                          reinterpret_cast<const __m64*>(b));
-    };
-    // Per axis, the differences at the corners (x, y, z) (x + 1, y, z) (x, y + 1, z)
-    // (x + 1, y + 1, z) in `a` and the same at z + 1 in `b`.
-    const auto along_x = [&](const float* row0, const float* row1) {
-      const __m128 l0 = _mm_loadu_ps(row0 - 1), l1 = _mm_loadu_ps(row1 - 1);
-      return _mm_sub_ps(_mm_shuffle_ps(l0, l1, _MM_SHUFFLE(3, 2, 3, 2)),
-                        _mm_shuffle_ps(l0, l1, _MM_SHUFFLE(1, 0, 1, 0)));
-    };
-    const __m128 xa = along_x(p, p + y), xb = along_x(p + z, p + z + y);
-    const __m128 ya = _mm_sub_ps(pairs(p + y, p + 2 * y), pairs(p - y, p));
-    const __m128 yb = _mm_sub_ps(pairs(p + z + y, p + z + 2 * y), pairs(p + z - y, p + z));
-    const __m128 za = _mm_sub_ps(pairs(p + z, p + z + y), pairs(p - z, p - z + y));
-    const __m128 zb = _mm_sub_ps(pairs(p + 2 * z, p + 2 * z + y), pairs(p, p + y));
-    const __m128 fx = _mm_set1_ps(c.fx), fy = _mm_set1_ps(c.fy), fz = _mm_set1_ps(c.fz);
-    const auto lerp = [&](__m128 a, __m128 b) {
-      const __m128 lo = _mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c10 c01 c11 at x
-      const __m128 hi = _mm_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1));  // and at x + 1
-      const __m128 cx = _mm_add_ps(lo, _mm_mul_ps(fx, _mm_sub_ps(hi, lo)));
-      const __m128 y0 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c01
-      const __m128 y1 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(3, 1, 3, 1));  // c10 c11
-      const __m128 cy = _mm_add_ps(y0, _mm_mul_ps(fy, _mm_sub_ps(y1, y0)));
-      const __m128 c1 = _mm_shuffle_ps(cy, cy, 0x55);
-      return _mm_cvtss_f32(_mm_add_ss(cy, _mm_mul_ss(fz, _mm_sub_ss(c1, cy))));
-    };
-    return {lerp(xa, xb), lerp(ya, yb), lerp(za, zb)};
-  }
-#endif
-
-  glm::ivec3 cell(const glm::vec3& u, glm::vec3* frac) const {
-    const Cell c = locate(u.x, u.y, u.z);
-    *frac = {c.fx, c.fy, c.fz};
-    return {c.x, c.y, c.z};
-  }
-
-  float at(const glm::ivec3& cell, const glm::vec3& f) const {
-    return read({cell.x, cell.y, cell.z, f.x, f.y, f.z});
-  }
-
-  float sample(const glm::vec3& u) const {
-    return read(locate(u.x, u.y, u.z));
-  }
-
- private:
-  const float* base_ = nullptr;
-  std::ptrdiff_t offset0_ = 0;  // minus the offset of the box's lo corner
-  std::ptrdiff_t sy_ = 0, sz_ = 0, dx_ = 0, dy_ = 0, dz_ = 0;
-  float hi_x_ = 0.0f, hi_y_ = 0.0f, hi_z_ = 0.0f;
-  int cap_x_ = 0, cap_y_ = 0, cap_z_ = 0;
-#if defined(__SSE2__)
-  // One axis of locate_lanes, four positions at once.
-  static void locate_axis(__m128 u, __m128 hi, __m128 cap, __m128i* cell, __m128* frac) {
-    const __m128 c = _mm_min_ps(hi, _mm_max_ps(_mm_setzero_ps(), u));
-    const __m128 i = _mm_min_ps(cap, _mm_cvtepi32_ps(_mm_cvttps_epi32(c)));
-    *frac = _mm_sub_ps(c, i);
-    *cell = _mm_cvttps_epi32(i);
-  }
-  __m128 hi4_ = _mm_setzero_ps(), cap4_ = _mm_setzero_ps();
-  // Per axis, in every lane: hi and cap as above, the block's lo corner and size.
-  __m128 hi4_x_ = _mm_setzero_ps(), hi4_y_ = _mm_setzero_ps(), hi4_z_ = _mm_setzero_ps();
-  __m128 cap4_x_ = _mm_setzero_ps(), cap4_y_ = _mm_setzero_ps(), cap4_z_ = _mm_setzero_ps();
-  __m128i lo4_x_ = _mm_setzero_si128(), lo4_y_ = _mm_setzero_si128(), lo4_z_ = _mm_setzero_si128();
-  __m128i size4_x_ = _mm_setzero_si128(), size4_y_ = _mm_setzero_si128();
-#endif
-  std::ptrdiff_t count_ = 0;  // voxels in the block
-  glm::ivec3 lo_{0}, size_{0};
-  glm::ivec3 dims_{0};  // the volume's
-};
+// Whether u lies in the half-open box [lo, hi) (the kernels' assertions).
+inline bool inside(const glm::vec3& u, const glm::vec3& lo, const glm::vec3& hi) {
+  return u.x >= lo.x && u.y >= lo.y && u.z >= lo.z && u.x < hi.x && u.y < hi.y && u.z < hi.z;
+}
 
 // Eight samples per register (AVX2) where the processor has it: x86-64 builds with GCC or Clang,
 // chosen at run time, so that one binary runs everywhere.
 #if defined(__x86_64__) && defined(__SSE2__) && (defined(__GNUC__) || defined(__clang__))
 #define DELTACAST_WIDE_LANES 1
-#include <immintrin.h>
 #else
 #define DELTACAST_WIDE_LANES 0
 #endif
@@ -432,17 +139,10 @@ class BlockCaster {
                        RenderStats& stats) const;
 #endif
 #if DELTACAST_WIDE_LANES
-  // Shaded dvr: dvr_light for eight samples at once, lane j of the cells and fractions (as
-  // CellSampler::locate4 gives them, axis by axis) giving colour[j] and specular[j]; the same
-  // operations per lane as dvr_light, so the same bits. specular is computed only for the lanes
-  // set in `lanes`.
-  __attribute__((target("avx2"))) void dvr_light8(const RaySetup& r, __m256i nx, __m256i ny,
-                                                  __m256i nz, __m256 fx, __m256 fy, __m256 fz,
-                                                  unsigned lanes, float* colour,
-                                                  float* specular) const;
   // cast_dvr_lanes with eight samples per register; the same requirements, room for 8 more.
-  __attribute__((target("avx2"))) Rgba cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo,
-                                                       std::int64_t k_hi, RenderStats& stats) const;
+  // Defined in dvr_kernels_avx2.cpp, compiled for AVX2: call only when wide_available().
+  Rgba cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
+                       RenderStats& stats) const;
 #endif
   // Adds the surface crossed between samples k-1 (value prev, read when prev_known, else read
   // here) and k (value v) to acc, counting one shading in stats; true when that ends the ray
@@ -452,6 +152,11 @@ class BlockCaster {
   // Recomputes sample k's cell rather than taking it, so the inner loops keep theirs in registers.
   std::int64_t skip_end(const RaySetup& r, std::int64_t k, std::int64_t k_end,
                         std::uint8_t flag) const;
+  // The octree's tables (octree_skip.cpp): counts_, skip_, skip_level_, brick_skip_ and whole_.
+  void build_skip_tables();
+  void set_skip_flags();
+  void set_skip_levels();
+  void set_whole();
   Rgba cast_dvr(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi, RenderStats& stats) const;
   // Shaded dvr: the headlight's terms for sample k (dvr_light_terms), from the gradient at its
   // position (CellSampler::central_differences: the same global reads in every block, within the
@@ -481,7 +186,6 @@ class BlockCaster {
   std::vector<std::uint8_t> brick_skip_;
   bool wide_ = false;
   std::vector<glm::ivec3> counts_;
-  std::vector<std::size_t> offsets_;
   int bricks_x_ = 0, bricks_y_ = 0;  // level-0 node counts
   glm::ivec3 lo_{0};                 // the octree's (and the block's) voxel box lo
   glm::ivec3 cap_{0};                // the highest cell along each axis, max(dims - 2, 0)

@@ -172,4 +172,23 @@ CameraSpec orbit(const CameraSpec& start, int frame, float degrees_per_frame) {
   return c;
 }
 
+Interval intersect_box(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& lo,
+                       const glm::vec3& hi) {
+  float t0 = -std::numeric_limits<float>::infinity();
+  float t1 = std::numeric_limits<float>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (dir[a] == 0.0f) {
+      if (origin[a] < lo[a] || origin[a] > hi[a]) return {};
+      continue;
+    }
+    const float inv = 1.0f / dir[a];
+    float ta = (lo[a] - origin[a]) * inv;
+    float tb = (hi[a] - origin[a]) * inv;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return {t0, t1};
+}
+
 }  // namespace deltacast

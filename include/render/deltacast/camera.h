@@ -94,4 +94,12 @@ class Camera {
 // up vector through the look-at point.
 CameraSpec orbit(const CameraSpec& start, int frame, float degrees_per_frame);
 
+// Entry and exit parameters of a ray with a box (slab method); empty when it misses.
+struct Interval {
+  float t0 = 0.0f, t1 = -1.0f;
+  bool empty() const { return !(t1 >= t0); }
+};
+Interval intersect_box(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& lo,
+                       const glm::vec3& hi);
+
 }  // namespace deltacast

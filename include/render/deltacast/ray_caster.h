@@ -162,12 +162,4 @@ Image render_block(const Camera& camera, const VoxelBlock& voxels, const Box3i& 
 // The world box of a block's owned voxels.
 Box3f owned_world_box(const GridInfo& grid, const Box3i& owned);
 
-// Entry and exit parameters of a ray with a box (slab method); empty when it misses.
-struct Interval {
-  float t0 = 0.0f, t1 = -1.0f;
-  bool empty() const { return !(t1 >= t0); }
-};
-Interval intersect_box(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& lo,
-                       const glm::vec3& hi);
-
 }  // namespace deltacast

@@ -1,0 +1,104 @@
+// BlockCaster: one ray's samples within the owned box, each sent to the kernel for its mode and
+// the processor's lanes.
+#include "block_caster.h"
+
+#include <cmath>
+#include <limits>
+
+#include "deltacast/check.h"
+
+namespace deltacast::detail {
+
+bool setup_ray(const Ray& ray, const GridInfo& grid, float dt, RaySetup* out) {
+  if (!make_sample_ray(ray, grid, dt, out)) return false;
+  out->inv_u_dir = 1.0f / out->u_dir;
+  for (int a = 0; a < 3; ++a) {
+    out->origin4[a] = out->u_origin[a];
+    out->dir4[a] = out->u_dir[a];
+  }
+  return true;
+}
+
+BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, const Box3i& owned,
+                         const RenderSettings& settings)
+    : voxels_(voxels), settings_(settings), sampler_(voxels), octree_(octree) {
+  box_lo_ = glm::vec3(owned.lo) - 0.5f;
+  box_hi_ = glm::vec3(owned.hi) - 0.5f;
+  dt_ = step_world(voxels.grid(), settings);
+  inv_dt_ = 1.0f / dt_;
+  if (settings.mode == RenderMode::Dvr) {
+    table_ = StepTable(settings.tf, dt_, opacity_unit_world(voxels.grid(), settings));
+    shade_ = settings.shade;
+    half_inv_spacing_ = 0.5f * (1.0f / voxels.grid().spacing);
+    specular_floor_ = specular_floor(settings.iso.shininess);
+  }
+  if (!octree_) return;
+  DELTACAST_CHECK(octree_->box() == voxels.box());
+  skipping_ = settings.octree;
+  lo_ = octree_->box().lo;
+#if defined(__SSE2__)
+  lo4_ = _mm_setr_epi32(lo_.x, lo_.y, lo_.z, 0);
+#endif
+  cap_ = glm::max(voxels.grid().dims - 2, glm::ivec3(0));
+#if defined(__SSE2__)
+  cap4i_ = _mm_setr_epi32(cap_.x, cap_.y, cap_.z, 0);
+#endif
+  wide_ = wide_available();
+  build_skip_tables();
+}
+
+bool BlockCaster::wide_available() {
+#if DELTACAST_WIDE_LANES
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
+
+Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats, glm::vec2 depths) const {
+  RaySetup r;
+  if (!setup_ray(ray, voxels_.grid(), dt_, &r)) return {};
+  if (!(depths.x <= depths.y)) return {};
+  // The samples to visit: within the depths, if given, and owned (decided from their float
+  // positions, sample_range.h). A sample whose computed position lies in a node is within rounding
+  // of the ray's point at its t, so its t is within the node's depth range but for that rounding,
+  // which the two samples of margin cover; in iso mode the crossing after the last such sample is
+  // one sample further.
+  std::int64_t from = 0, to = r.k_max;
+  if (std::isfinite(depths.x)) {
+    const double first = std::floor((static_cast<double>(depths.x) - static_cast<double>(r.t0)) /
+                                    static_cast<double>(r.dt)) -
+                         2.0;
+    if (first > static_cast<double>(to)) return {};
+    if (first > 0.0) from = static_cast<std::int64_t>(first);
+  }
+  if (std::isfinite(depths.y)) {
+    const double last = std::ceil((static_cast<double>(depths.y) - static_cast<double>(r.t0)) /
+                                  static_cast<double>(r.dt)) +
+                        2.0;
+    if (last < static_cast<double>(from)) return {};
+    if (last < static_cast<double>(to)) to = static_cast<std::int64_t>(last);
+  }
+  const SampleRun run = owned_samples(r, box_lo_, box_hi_, from, to);
+  if (run.empty()) return {};
+  const std::int64_t k_lo = run.begin, k_hi = run.end - 1;
+  ++stats.rays;
+#if defined(__SSE2__)
+  if (settings_.mode == RenderMode::Dvr) {
+    // cast_dvr_lanes holds sample indices in 32 bits.
+    constexpr std::int64_t kLimit = std::numeric_limits<std::int32_t>::max() - 8;
+    if (sampler_.quads() && k_lo >= -kLimit && k_hi <= kLimit) {
+#if DELTACAST_WIDE_LANES
+      if (wide_ && skipping_) return cast_dvr_lanes8(r, k_lo, k_hi, stats);
+#endif
+      return cast_dvr_lanes(r, k_lo, k_hi, stats);
+    }
+  } else if (sampler_.pairs()) {
+    return cast_iso_lanes(r, k_lo, k_hi, stats);
+  }
+#endif
+  return settings_.mode == RenderMode::Dvr ? cast_dvr(r, k_lo, k_hi, stats)
+                                           : cast_iso(r, k_lo, k_hi, stats);
+}
+
+}  // namespace deltacast::detail

@@ -1,0 +1,320 @@
+// The eight-lane dvr kernel (AVX2): compiled with its own flags (src/render/CMakeLists.txt) and
+// called only when the processor has AVX2 (BlockCaster::wide_available), so one binary runs
+// everywhere. Everything defined here is internal or a BlockCaster member declared for it alone.
+#include "block_caster.h"
+
+#if DELTACAST_WIDE_LANES
+
+#if !defined(__AVX2__)
+#error "dvr_kernels_avx2.cpp is compiled with -mavx2 (src/render/CMakeLists.txt)"
+#endif
+
+#include <immintrin.h>
+
+#include <cassert>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "dvr_lanes.h"
+
+namespace deltacast::detail {
+
+namespace {
+
+#define DELTACAST_AVX2 [[gnu::always_inline]] inline
+
+// Local indices of cell - 1 .. cell + 2 along one axis, clamped to [0, last] in global terms.
+DELTACAST_AVX2 void clamped_around(__m256i cell, int lo, int last, __m256i* out) {
+  const __m256i top = _mm256_set1_epi32(last), base = _mm256_set1_epi32(lo);
+  for (int i = 0; i < 4; ++i) {
+    const __m256i n = _mm256_add_epi32(cell, _mm256_set1_epi32(i - 1));
+    out[i] =
+        _mm256_sub_epi32(_mm256_min_epi32(_mm256_max_epi32(n, _mm256_setzero_si256()), top), base);
+  }
+}
+
+DELTACAST_AVX2 __m256 gather_voxels(const float* base, __m256i x, __m256i y, __m256i z,
+                                    __m256i size_x, __m256i size_y) {
+  const __m256i at = _mm256_add_epi32(
+      x, _mm256_mullo_epi32(_mm256_add_epi32(y, _mm256_mullo_epi32(z, size_y)), size_x));
+  return _mm256_i32gather_ps(base, at, 4);
+}
+
+DELTACAST_AVX2 __m256 lerp8(__m256 t, __m256 p, __m256 q) {
+  return _mm256_add_ps(p, _mm256_mul_ps(t, _mm256_sub_ps(q, p)));
+}
+
+// CellSampler::read's interpolation of eight corner values g[n], corner n = (n & 1, (n >> 1) & 1,
+// n >> 2).
+DELTACAST_AVX2 __m256 trilinear8(const __m256* g, __m256 fx, __m256 fy, __m256 fz) {
+  const __m256 c00 = lerp8(fx, g[0], g[1]), c10 = lerp8(fx, g[2], g[3]);
+  const __m256 c01 = lerp8(fx, g[4], g[5]), c11 = lerp8(fx, g[6], g[7]);
+  return lerp8(fz, lerp8(fy, c00, c10), lerp8(fy, c01, c11));
+}
+
+// 64-bit lanes 0 2 1 3 of v: the order _mm256_shuffle_ps of two pair gathers leaves undone.
+DELTACAST_AVX2 __m256 lanes_in_order(__m256 v) {
+  return _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(v), _MM_SHUFFLE(3, 1, 2, 0)));
+}
+
+// Voxels (x, x + 1) of eight rows: the local index of x per lane in `at`. Returns the x voxels in
+// `first` and the x + 1 ones in `second`, lane by lane.
+DELTACAST_AVX2 void gather_pairs(const float* base, __m256i at, __m256* first, __m256* second) {
+  // The masked form, every lane on: the plain one starts from an undefined register, which GCC
+  // reports as maybe uninitialized.
+  const double* pairs = reinterpret_cast<const double*>(base);
+  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi32(-1)), none = _mm256_setzero_pd();
+  const __m256 lo =
+      _mm256_castpd_ps(_mm256_mask_i32gather_pd(none, pairs, _mm256_castsi256_si128(at), all, 4));
+  const __m256 hi = _mm256_castpd_ps(
+      _mm256_mask_i32gather_pd(none, pairs, _mm256_extracti128_si256(at, 1), all, 4));
+  // Lanes 0 1 4 5 | 2 3 6 7 after the shuffles.
+  *first = lanes_in_order(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0)));
+  *second = lanes_in_order(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1)));
+}
+
+#undef DELTACAST_AVX2
+
+// What the shaded kernel's lighting reads of the caster: the block's layout, the volume's dims,
+// 0.5 / spacing (central differences in world units), the ray's heading and the light's settings.
+struct Headlight8 {
+  CellSampler::Layout v;
+  glm::ivec3 dims;
+  glm::vec3 half_inv_spacing;
+  glm::vec3 dir;
+  const IsoSettings& w;
+  float specular_floor;
+};
+
+// Per lane: the cell's neighbours from cell - 1 to cell + 2 clamped to the volume, as
+// CellSampler::central_differences takes them, their 32 voxels gathered; the corners' differences,
+// interpolated x, then y, then z; then dvr_light_terms' operations.
+//
+// Shaded dvr: dvr_light for eight samples at once, lane j of the cells and fractions (as
+// CellSampler::locate4 gives them, axis by axis) giving colour[j] and specular[j]; the same
+// operations per lane as dvr_light, so the same bits. specular is computed only for the lanes
+// set in `lanes`.
+void dvr_light8(const Headlight8& h, __m256i nx, __m256i ny, __m256i nz, __m256 fx, __m256 fy,
+                __m256 fz, unsigned lanes, float* colour, float* specular) {
+  const CellSampler::Layout& v = h.v;
+  const glm::ivec3 dims = h.dims;
+  __m256i xs[4], ys[4], zs[4];  // index 1 is the cell's own corner, 2 the one above it
+  clamped_around(nx, v.lo.x, dims.x - 1, xs);
+  clamped_around(ny, v.lo.y, dims.y - 1, ys);
+  clamped_around(nz, v.lo.z, dims.z - 1, zs);
+  const __m256i size_x = _mm256_set1_epi32(v.size.x), size_y = _mm256_set1_epi32(v.size.y);
+  // The 4 x 4 x 4 neighbourhood less its edges and corners: what the differences read. Where
+  // no lane's x neighbours are clamped (cell - 1 >= 0, cell + 2 < dims), they are adjacent and go
+  // in pairs: half the elements to gather.
+  __m256 at[4][4][4];
+  const bool unclamped_x = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_or_si256(
+                               _mm256_cmpgt_epi32(_mm256_set1_epi32(1), nx),
+                               _mm256_cmpgt_epi32(nx, _mm256_set1_epi32(dims.x - 3))))) == 0;
+  for (int k = 0; k < 4; ++k) {
+    for (int j = 0; j < 4; ++j) {
+      const bool inner = (j == 1 || j == 2) && (k == 1 || k == 2);
+      if (!inner && !((j == 1 || j == 2) || (k == 1 || k == 2))) continue;  // an edge row
+      if (unclamped_x) {
+        const __m256i row =
+            _mm256_mullo_epi32(_mm256_add_epi32(ys[j], _mm256_mullo_epi32(zs[k], size_y)), size_x);
+        if (inner) {
+          gather_pairs(v.base, _mm256_add_epi32(xs[0], row), &at[k][j][0], &at[k][j][1]);
+          gather_pairs(v.base, _mm256_add_epi32(xs[2], row), &at[k][j][2], &at[k][j][3]);
+        } else {
+          gather_pairs(v.base, _mm256_add_epi32(xs[1], row), &at[k][j][1], &at[k][j][2]);
+        }
+        continue;
+      }
+      for (int i = inner ? 0 : 1; i < (inner ? 4 : 3); ++i) {
+        at[k][j][i] = gather_voxels(v.base, xs[i], ys[j], zs[k], size_x, size_y);
+      }
+    }
+  }
+  __m256 dx[8], dy[8], dz[8];
+  for (int n = 0; n < 8; ++n) {
+    const int a = 1 + (n & 1), b = 1 + ((n >> 1) & 1), d = 1 + (n >> 2);
+    dx[n] = _mm256_sub_ps(at[d][b][a + 1], at[d][b][a - 1]);
+    dy[n] = _mm256_sub_ps(at[d][b + 1][a], at[d][b - 1][a]);
+    dz[n] = _mm256_sub_ps(at[d + 1][b][a], at[d - 1][b][a]);
+  }
+  const __m256 gx = _mm256_mul_ps(trilinear8(dx, fx, fy, fz), _mm256_set1_ps(h.half_inv_spacing.x));
+  const __m256 gy = _mm256_mul_ps(trilinear8(dy, fx, fy, fz), _mm256_set1_ps(h.half_inv_spacing.y));
+  const __m256 gz = _mm256_mul_ps(trilinear8(dz, fx, fy, fz), _mm256_set1_ps(h.half_inv_spacing.z));
+  const __m256 len2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(gx, gx), _mm256_mul_ps(gy, gy)),
+                                    _mm256_mul_ps(gz, gz));
+  const __m256 along = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(gx, _mm256_set1_ps(h.dir.x)),
+                                                   _mm256_mul_ps(gy, _mm256_set1_ps(h.dir.y))),
+                                     _mm256_mul_ps(gz, _mm256_set1_ps(h.dir.z)));
+  const __m256 magnitude = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), along);
+  // std::min(x, 1) is x unless 1 < x, as here; x is never NaN (|g.l| <= |g|).
+  const __m256 facing =
+      _mm256_min_ps(_mm256_div_ps(magnitude, _mm256_sqrt_ps(len2)), _mm256_set1_ps(1.0f));
+  const IsoSettings& w = h.w;
+  const __m256 lit =
+      _mm256_add_ps(_mm256_set1_ps(w.ambient), _mm256_mul_ps(_mm256_set1_ps(w.diffuse), facing));
+  // A direction only where 0 < len2 < infinity (dvr_light_terms).
+  const __m256 directed = _mm256_and_ps(
+      _mm256_cmp_ps(len2, _mm256_setzero_ps(), _CMP_GT_OQ),
+      _mm256_cmp_ps(len2, _mm256_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ));
+  _mm256_store_ps(colour, _mm256_blendv_ps(_mm256_set1_ps(w.ambient + w.diffuse), lit, directed));
+  alignas(32) float d[8];
+  _mm256_store_ps(d, facing);
+  const unsigned shown = lanes & static_cast<unsigned>(_mm256_movemask_ps(directed));
+  for (int j = 0; j < 8; ++j) {
+    const bool shine = ((shown >> j) & 1u) != 0 && !(d[j] < h.specular_floor);
+    specular[j] = shine ? w.specular * std::pow(d[j], w.shininess) : 0.0f;
+  }
+}
+
+}  // namespace
+
+// cast_dvr_lanes with sample k + j in lane j of eight: the same operations per lane in the same
+// order (no fused multiply-add: this file is compiled for AVX2 alone, not FMA), the corner values
+// and the flags fetched by gathers. Only used with skipping on (the flags come from brick_skip_).
+Rgba BlockCaster::cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
+                                  RenderStats& stats) const {
+  const CellSampler::Layout v = sampler_.layout();
+  const Headlight8 headlight{v,     voxels_.grid().dims, half_inv_spacing_,
+                             r.dir, settings_.iso,       specular_floor_};
+  const __m256 ox = _mm256_set1_ps(r.origin4[0]), oy = _mm256_set1_ps(r.origin4[1]),
+               oz = _mm256_set1_ps(r.origin4[2]);
+  const __m256 dx = _mm256_set1_ps(r.dir4[0]), dy = _mm256_set1_ps(r.dir4[1]),
+               dz = _mm256_set1_ps(r.dir4[2]);
+  const __m256 t0s = _mm256_set1_ps(r.t0), dts = _mm256_set1_ps(dt_);
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 hi_x = _mm256_set1_ps(v.hi.x), hi_y = _mm256_set1_ps(v.hi.y),
+               hi_z = _mm256_set1_ps(v.hi.z);
+  const __m256 cap_x = _mm256_set1_ps(static_cast<float>(v.cap.x)),
+               cap_y = _mm256_set1_ps(static_cast<float>(v.cap.y)),
+               cap_z = _mm256_set1_ps(static_cast<float>(v.cap.z));
+  const __m256i vlo_x = _mm256_set1_epi32(v.lo.x), vlo_y = _mm256_set1_epi32(v.lo.y),
+                vlo_z = _mm256_set1_epi32(v.lo.z);
+  const __m256i size_x = _mm256_set1_epi32(v.size.x), size_y = _mm256_set1_epi32(v.size.y);
+  const __m256i lo_x = _mm256_set1_epi32(lo_.x), lo_y = _mm256_set1_epi32(lo_.y),
+                lo_z = _mm256_set1_epi32(lo_.z);
+  const __m256i bricks_x = _mm256_set1_epi32(bricks_x_), bricks_y = _mm256_set1_epi32(bricks_y_);
+  const __m256i low_byte = _mm256_set1_epi32(0xff);
+  const __m256 t_lo = _mm256_set1_ps(table_.index_lo()),
+               t_scale = _mm256_set1_ps(table_.index_scale()),
+               t_last = _mm256_set1_ps(table_.index_last());
+  const float* base = v.base;
+  const int* flags = reinterpret_cast<const int*>(brick_skip_.data());
+  const __m256i clear_below = _mm256_set1_epi32(table_.clear_below());
+  const float art = settings_.art_threshold;
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i k_hi8 = _mm256_set1_epi32(static_cast<std::int32_t>(k_hi));
+  __m128 acc = _mm_setzero_ps();
+  std::uint64_t taken = 0;
+  std::int64_t k = k_lo;
+  for (;;) {
+    assert(inside(position(r, k), box_lo_, box_hi_));
+    const __m256i kj = _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(k)), lane);
+    const __m256i past = _mm256_cmpgt_epi32(kj, k_hi8);
+    const __m256i kc = _mm256_blendv_epi8(kj, k_hi8, past);
+    const __m256 t = _mm256_add_ps(t0s, _mm256_mul_ps(_mm256_cvtepi32_ps(kc), dts));
+    // CellSampler::locate4, axis by axis.
+    const __m256 ux = _mm256_add_ps(ox, _mm256_mul_ps(t, dx));
+    const __m256 uy = _mm256_add_ps(oy, _mm256_mul_ps(t, dy));
+    const __m256 uz = _mm256_add_ps(oz, _mm256_mul_ps(t, dz));
+    const __m256 cx = _mm256_min_ps(hi_x, _mm256_max_ps(zero, ux));
+    const __m256 cy = _mm256_min_ps(hi_y, _mm256_max_ps(zero, uy));
+    const __m256 cz = _mm256_min_ps(hi_z, _mm256_max_ps(zero, uz));
+    const __m256 ix = _mm256_min_ps(cap_x, _mm256_cvtepi32_ps(_mm256_cvttps_epi32(cx)));
+    const __m256 iy = _mm256_min_ps(cap_y, _mm256_cvtepi32_ps(_mm256_cvttps_epi32(cy)));
+    const __m256 iz = _mm256_min_ps(cap_z, _mm256_cvtepi32_ps(_mm256_cvttps_epi32(cz)));
+    const __m256 fx = _mm256_sub_ps(cx, ix), fy = _mm256_sub_ps(cy, iy), fz = _mm256_sub_ps(cz, iz);
+    const __m256i nx = _mm256_cvttps_epi32(ix), ny = _mm256_cvttps_epi32(iy),
+                  nz = _mm256_cvttps_epi32(iz);
+    // Bit j: sample k + j is in the run and in a brick that may contribute.
+    const __m256i brick = _mm256_add_epi32(
+        _mm256_srai_epi32(_mm256_sub_epi32(nx, lo_x), MinMaxOctree::kBrickShift),
+        _mm256_mullo_epi32(
+            _mm256_add_epi32(
+                _mm256_srai_epi32(_mm256_sub_epi32(ny, lo_y), MinMaxOctree::kBrickShift),
+                _mm256_mullo_epi32(
+                    _mm256_srai_epi32(_mm256_sub_epi32(nz, lo_z), MinMaxOctree::kBrickShift),
+                    bricks_y)),
+            bricks_x));
+    const __m256i flag = _mm256_and_si256(_mm256_i32gather_epi32(flags, brick, 1), low_byte);
+    const unsigned open = static_cast<unsigned>(
+        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(flag, _mm256_setzero_si256()))));
+    const unsigned keep =
+        open & ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(past))) & 0xffu;
+    // The leading samples to accumulate.
+    const int m = __builtin_ctz(~keep);
+    bool done = false;
+    if (m > 0) {
+      // CellSampler::read4: the corner offset, the eight corners, x, then y, then z.
+      const __m256i at = _mm256_add_epi32(
+          _mm256_sub_epi32(nx, vlo_x),
+          _mm256_mullo_epi32(
+              _mm256_add_epi32(_mm256_sub_epi32(ny, vlo_y),
+                               _mm256_mullo_epi32(_mm256_sub_epi32(nz, vlo_z), size_y)),
+              size_x));
+      const __m256 v000 = _mm256_i32gather_ps(base, at, 4);
+      const __m256 v100 = _mm256_i32gather_ps(base + 1, at, 4);
+      const __m256 v010 = _mm256_i32gather_ps(base + v.dy, at, 4);
+      const __m256 v110 = _mm256_i32gather_ps(base + v.dy + 1, at, 4);
+      const __m256 v001 = _mm256_i32gather_ps(base + v.dz, at, 4);
+      const __m256 v101 = _mm256_i32gather_ps(base + v.dz + 1, at, 4);
+      const __m256 v011 = _mm256_i32gather_ps(base + v.dz + v.dy, at, 4);
+      const __m256 v111 = _mm256_i32gather_ps(base + v.dz + v.dy + 1, at, 4);
+      const __m256 c00 = _mm256_add_ps(v000, _mm256_mul_ps(fx, _mm256_sub_ps(v100, v000)));
+      const __m256 c10 = _mm256_add_ps(v010, _mm256_mul_ps(fx, _mm256_sub_ps(v110, v010)));
+      const __m256 c01 = _mm256_add_ps(v001, _mm256_mul_ps(fx, _mm256_sub_ps(v101, v001)));
+      const __m256 c11 = _mm256_add_ps(v011, _mm256_mul_ps(fx, _mm256_sub_ps(v111, v011)));
+      const __m256 c0 = _mm256_add_ps(c00, _mm256_mul_ps(fy, _mm256_sub_ps(c10, c00)));
+      const __m256 c1 = _mm256_add_ps(c01, _mm256_mul_ps(fy, _mm256_sub_ps(c11, c01)));
+      const __m256 value = _mm256_add_ps(c0, _mm256_mul_ps(fz, _mm256_sub_ps(c1, c0)));
+      // StepTable::lookup's table position, clamped as StepTable::entry does.
+      __m256 x = _mm256_mul_ps(_mm256_sub_ps(value, t_lo), t_scale);
+      x = _mm256_min_ps(t_last, _mm256_max_ps(zero, x));
+      const __m256i xi = _mm256_cvttps_epi32(x);
+      const unsigned clear = static_cast<unsigned>(
+          _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(clear_below, xi))));
+      alignas(32) float f[8];
+      alignas(32) std::int32_t e[8];
+      _mm256_store_ps(f, _mm256_sub_ps(x, _mm256_cvtepi32_ps(xi)));
+      _mm256_store_si256(reinterpret_cast<__m256i*>(e), xi);
+      int j = 0;
+      if (shade_) {
+        alignas(32) float colour[8], specular[8];
+        // The lanes to light: those accumulated whose sample has some opacity (alpha as
+        // accumulate_leading interpolates it); often none, at the edges of what may contribute.
+        unsigned lanes = 0;
+        for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
+          const int b = __builtin_ctz(todo);
+          const float* p = table_.data() + 4 * static_cast<std::ptrdiff_t>(e[b]);
+          if (p[3] + f[b] * (p[7] - p[3]) > 0.0f) lanes |= 1u << b;
+        }
+        if (lanes != 0) dvr_light8(headlight, nx, ny, nz, fx, fy, fz, lanes, colour, specular);
+        j = accumulate_leading(table_, e, f, m, clear, art, &acc, &done, [&](int b, __m128 s) {
+          if (!(alpha_of(s) > 0.0f)) return s;
+          ++stats.shadings;
+          return lit_sample(s, LightTerms{colour[b], specular[b]});
+        });
+      } else {
+        j = accumulate_batch(r, k, e, f, m, clear, art, &acc, &done, stats);
+      }
+      taken += static_cast<std::uint64_t>(j);
+      k += j;
+    }
+    if (done || k > k_hi) break;
+    if (m < 8) {
+      // Sample k is in a brick that cannot contribute.
+      alignas(32) std::int32_t fl[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(fl), flag);
+      k = skip_end(r, k, k_hi, static_cast<std::uint8_t>(fl[m]));
+      if (k > k_hi) break;
+    }
+  }
+  stats.samples += taken;
+  alignas(16) float rgba[4];
+  _mm_store_ps(rgba, acc);
+  return {rgba[0], rgba[1], rgba[2], rgba[3]};
+}
+
+}  // namespace deltacast::detail
+
+#endif  // DELTACAST_WIDE_LANES

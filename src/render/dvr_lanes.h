@@ -1,0 +1,62 @@
+// Internal to deltacast::render: what the four- and eight-lane dvr kernels share, the lit sample
+// and the in-order accumulation of a batch. Internal linkage: the eight-lane file is compiled for
+// AVX2, and its copies must not stand in for the others.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include <emmintrin.h>
+
+#include "deltacast/transfer_function.h"
+#include "shading.h"
+
+namespace deltacast::detail {
+namespace {
+
+// A premultiplied sample in a register lit by the headlight's terms: light_premultiplied's
+// operations on the colour lanes (rgb * colour + alpha * specular, then the smaller of that and
+// alpha), alpha kept.
+inline __m128 lit_sample(__m128 s, const detail::LightTerms& t) {
+  const __m128 alpha = _mm_shuffle_ps(s, s, 0xff);
+  const __m128 rgb = _mm_min_ps(
+      _mm_add_ps(_mm_mul_ps(s, _mm_set1_ps(t.colour)), _mm_mul_ps(alpha, _mm_set1_ps(t.specular))),
+      alpha);
+  const __m128 colour_lanes = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
+  return _mm_or_ps(_mm_and_ps(colour_lanes, rgb), _mm_andnot_ps(colour_lanes, s));
+}
+
+inline float alpha_of(__m128 s) {
+  return _mm_cvtss_f32(_mm_shuffle_ps(s, s, 0xff));
+}
+
+// The accumulation of a batch of samples (cast_dvr_lanes and cast_dvr_lanes8): the leading m,
+// in order, but for those marked in `clear`, which add nothing; sample b's table entries are e[b]
+// and e[b] + 1 with weight f[b] (StepTable::lookup). Returns the samples taken: m, or up to the one
+// whose opacity reached `art`, which sets *done. `light(b, s)` returns sample b's s lit (shaded
+// dvr) or s itself.
+template <class Light>
+inline int accumulate_leading(const StepTable& table, const std::int32_t* e, const float* f, int m,
+                              unsigned clear, float art, __m128* acc, bool* done,
+                              const Light& light) {
+  const __m128 one = _mm_set1_ps(1.0f);
+  __m128 a = *acc;
+  int taken = m;
+  for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
+    const int b = __builtin_ctz(todo);
+    const float* p = table.data() + 4 * static_cast<std::ptrdiff_t>(e[b]);
+    const __m128 lo = _mm_loadu_ps(p), hi = _mm_loadu_ps(p + 4);
+    const __m128 s = light(b, _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f[b]), _mm_sub_ps(hi, lo))));
+    a = _mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(a, a, 0xff)), s));
+    if (_mm_cvtss_f32(_mm_shuffle_ps(a, a, 0xff)) >= art) {
+      *done = true;
+      taken = b + 1;
+      break;
+    }
+  }
+  *acc = a;
+  return taken;
+}
+
+}  // namespace
+}  // namespace deltacast::detail
