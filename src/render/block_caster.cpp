@@ -36,13 +36,9 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
   DELTACAST_CHECK(octree_->box() == voxels.box());
   skipping_ = settings.octree;
   lo_ = octree_->box().lo;
-#if defined(__SSE2__)
   lo4_ = _mm_setr_epi32(lo_.x, lo_.y, lo_.z, 0);
-#endif
   cap_ = glm::max(voxels.grid().dims - 2, glm::ivec3(0));
-#if defined(__SSE2__)
   cap4i_ = _mm_setr_epi32(cap_.x, cap_.y, cap_.z, 0);
-#endif
   wide_ = wide_available();
   build_skip_tables();
 }
@@ -83,7 +79,6 @@ Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats, glm::vec2 depths) con
   if (run.empty()) return {};
   const std::int64_t k_lo = run.begin, k_hi = run.end - 1;
   ++stats.rays;
-#if defined(__SSE2__)
   if (settings_.mode == RenderMode::Dvr) {
     // cast_dvr_lanes holds sample indices in 32 bits.
     constexpr std::int64_t kLimit = std::numeric_limits<std::int32_t>::max() - 8;
@@ -96,7 +91,6 @@ Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats, glm::vec2 depths) con
   } else if (sampler_.pairs()) {
     return cast_iso_lanes(r, k_lo, k_hi, stats);
   }
-#endif
   return settings_.mode == RenderMode::Dvr ? cast_dvr(r, k_lo, k_hi, stats)
                                            : cast_iso(r, k_lo, k_hi, stats);
 }

@@ -13,9 +13,7 @@
 
 #include <glm/glm.hpp>
 
-#if defined(__SSE2__)
 #include <emmintrin.h>
-#endif
 
 #include "cell_sampler.h"
 #include "deltacast/camera.h"
@@ -48,7 +46,7 @@ inline bool inside(const glm::vec3& u, const glm::vec3& lo, const glm::vec3& hi)
 
 // Eight samples per register (AVX2) where the processor has it: x86-64 builds with GCC or Clang,
 // chosen at run time, so that one binary runs everywhere.
-#if defined(__x86_64__) && defined(__SSE2__) && (defined(__GNUC__) || defined(__clang__))
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define DELTACAST_WIDE_LANES 1
 #else
 #define DELTACAST_WIDE_LANES 0
@@ -90,13 +88,8 @@ class BlockCaster {
   // Sample k's cell, the position computed exactly as SampleRay::position does.
   CellSampler::Cell locate(const RaySetup& r, std::int64_t k) const {
     const float t = r.t0 + static_cast<float>(k) * dt_;
-#if defined(__SSE2__)
     return sampler_.locate(
         _mm_add_ps(_mm_load_ps(r.origin4), _mm_mul_ps(_mm_set1_ps(t), _mm_load_ps(r.dir4))));
-#else
-    return sampler_.locate(r.u_origin.x + t * r.u_dir.x, r.u_origin.y + t * r.u_dir.y,
-                           r.u_origin.z + t * r.u_dir.z);
-#endif
   }
   std::size_t brick_index(const CellSampler::Cell& c) const {
     const int bx = (c.x - lo_.x) >> MinMaxOctree::kBrickShift;
@@ -104,10 +97,7 @@ class BlockCaster {
     const int bz = (c.z - lo_.z) >> MinMaxOctree::kBrickShift;
     return static_cast<std::size_t>(bx + bricks_x_ * (by + bricks_y_ * bz));
   }
-  std::uint8_t brick_flag(const CellSampler::Cell& c) const {
-    return skip_[brick_index(c)];
-  }
-#if defined(__SSE2__)
+  std::uint8_t brick_flag(const CellSampler::Cell& c) const { return skip_[brick_index(c)]; }
   // The brick (level-0 node, per axis in lanes 0-2) of a cell from CellSampler::locate_lanes.
   __m128i brick_lanes(__m128i cell) const {
     return _mm_srai_epi32(_mm_sub_epi32(cell, lo4_), MinMaxOctree::kBrickShift);
@@ -137,7 +127,6 @@ class BlockCaster {
   int accumulate_batch(const RaySetup& r, std::int64_t k, const std::int32_t* e, const float* f,
                        int m, unsigned clear, float art, __m128* acc, bool* done,
                        RenderStats& stats) const;
-#endif
 #if DELTACAST_WIDE_LANES
   // cast_dvr_lanes with eight samples per register; the same requirements, room for 8 more.
   // Defined in dvr_kernels_avx2.cpp, compiled for AVX2: call only when wide_available().
@@ -148,7 +137,7 @@ class BlockCaster {
   // here) and k (value v) to acc, counting one shading in stats; true when that ends the ray
   // (adaptive termination).
   bool add_crossing(const RaySetup& r, std::int64_t k, bool prev_known, float prev, float v,
-                    glm::vec4* acc, RenderStats& stats) const;
+                    Rgba* acc, RenderStats& stats) const;
   // Recomputes sample k's cell rather than taking it, so the inner loops keep theirs in registers.
   std::int64_t skip_end(const RaySetup& r, std::int64_t k, std::int64_t k_end,
                         std::uint8_t flag) const;
@@ -186,13 +175,11 @@ class BlockCaster {
   std::vector<std::uint8_t> brick_skip_;
   bool wide_ = false;
   std::vector<glm::ivec3> counts_;
-  int bricks_x_ = 0, bricks_y_ = 0;  // level-0 node counts
-  glm::ivec3 lo_{0};                 // the octree's (and the block's) voxel box lo
-  glm::ivec3 cap_{0};                // the highest cell along each axis, max(dims - 2, 0)
-#if defined(__SSE2__)
+  int bricks_x_ = 0, bricks_y_ = 0;      // level-0 node counts
+  glm::ivec3 lo_{0};                     // the octree's (and the block's) voxel box lo
+  glm::ivec3 cap_{0};                    // the highest cell along each axis, max(dims - 2, 0)
   __m128i lo4_ = _mm_setzero_si128();    // lo_, lane 3 zero
   __m128i cap4i_ = _mm_setzero_si128();  // cap_, lane 3 zero
-#endif
 };
 
 }  // namespace deltacast::detail

@@ -21,7 +21,6 @@ CellSampler::CellSampler(const VoxelBlock& voxels) {
   cap_x_ = cap.x;
   cap_y_ = cap.y;
   cap_z_ = cap.z;
-#if defined(__SSE2__)
   hi4_ = _mm_setr_ps(hi_x_, hi_y_, hi_z_, 0.0f);
   cap4_ = _mm_setr_ps(static_cast<float>(cap_x_), static_cast<float>(cap_y_),
                       static_cast<float>(cap_z_), 0.0f);
@@ -36,7 +35,6 @@ CellSampler::CellSampler(const VoxelBlock& voxels) {
   lo4_z_ = _mm_set1_epi32(lo.z);
   size4_x_ = _mm_set1_epi32(size.x);
   size4_y_ = _mm_set1_epi32(size.y);
-#endif
   count_ = static_cast<std::ptrdiff_t>(voxels.values().size());
   dims_ = grid.dims;
   lo_ = lo;

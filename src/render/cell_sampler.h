@@ -9,22 +9,50 @@
 
 #include <glm/glm.hpp>
 
-#if defined(__SSE2__)
 #include <emmintrin.h>
+
+// The caster's loops are written for SSE2 registers (every x86-64 processor has them), its scalar
+// reads kept beside them for the cases the lanes do not cover and as their tests' reference.
+#if !defined(__SSE2__)
+#error "deltacast's ray caster needs SSE2 (x86-64)"
 #endif
 
 #include "deltacast/voxel_block.h"
 
 namespace deltacast::detail {
 
-#if defined(__SSE2__)
 // The low 32 bits of a * b per lane, for b the same in every lane (SSE2 has no pmulld).
 inline __m128i mul32(__m128i a, __m128i b) {
   const __m128i even = _mm_mul_epu32(a, b), odd = _mm_mul_epu32(_mm_srli_epi64(a, 32), b);
   return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)),
                             _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
 }
-#endif
+
+// The trilinear interpolation of a cell's eight corner values, corner n at (n & 1, (n >> 1) & 1,
+// n >> 2) of the cell, with the fractions (fx, fy, fz): along x, then y, then z, each step
+// a + f * (b - a). Every scalar read of the caster goes through it; the lane forms below do its
+// operations in its order per lane.
+inline float trilinear(const float* v, float fx, float fy, float fz) {
+  const auto lerp = [](float f, float a, float b) { return a + f * (b - a); };
+  const float c00 = lerp(fx, v[0], v[1]), c10 = lerp(fx, v[2], v[3]);
+  const float c01 = lerp(fx, v[4], v[5]), c11 = lerp(fx, v[6], v[7]);
+  return lerp(fz, lerp(fy, c00, c10), lerp(fy, c01, c11));
+}
+
+// trilinear in lane 0 for corner values given in pairs along x: `a` holds the pairs (x, x + 1) of
+// the rows (y, z) and (y + 1, z), `b` those of (y, z + 1) and (y + 1, z + 1); the fractions in
+// lane 0 (at least) of fx, fy and fz. The four x steps in one register, then the two y ones, then
+// z.
+inline __m128 trilinear_pairs(__m128 a, __m128 b, __m128 fx, __m128 fy, __m128 fz) {
+  const __m128 lo = _mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c10 c01 c11 at x
+  const __m128 hi = _mm_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1));  // and at x + 1
+  const __m128 cx = _mm_add_ps(lo, _mm_mul_ps(fx, _mm_sub_ps(hi, lo)));
+  const __m128 y0 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(2, 0, 2, 0));     // c00 c01
+  const __m128 y1 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(3, 1, 3, 1));     // c10 c11
+  const __m128 cy = _mm_add_ps(y0, _mm_mul_ps(fy, _mm_sub_ps(y1, y0)));  // c0 c1
+  const __m128 c1 = _mm_shuffle_ps(cy, cy, 0x55);
+  return _mm_add_ss(cy, _mm_mul_ss(fz, _mm_sub_ss(c1, cy)));
+}
 
 // Trilinear reads of a VoxelBlock in the form the inner loop wants: the cell and fraction of a
 // position are found once and serve both the octree lookup and the read. Values equal
@@ -54,7 +82,6 @@ class CellSampler {
     return c;
   }
 
-#if defined(__SSE2__)
   // The same as locate(u.x, u.y, u.z) (lane 3 ignored), with the per-axis work done at once:
   // max/min in the operand order that matches std::max/std::min for every input, and the cap
   // applied to the truncated cell in float, where every value involved is an exact integer.
@@ -72,9 +99,7 @@ class CellSampler {
     out.fz = _mm_cvtss_f32(_mm_movehl_ps(f, f));
     return out;
   }
-#endif
 
-#if defined(__SSE2__)
   // The same cell as locate(u), kept in vector registers for the inner loops: the cell's global
   // index in lanes 0-2 of `cell` (lane 3 zero) and the fraction in lanes 0-2 of `frac`.
   void locate_lanes(__m128 u, __m128i* cell, __m128* frac) const {
@@ -85,9 +110,7 @@ class CellSampler {
   }
 
   // True when a cell's two x corners are adjacent floats (dims.x >= 2), what read_lanes needs.
-  bool pairs() const {
-    return dx_ == 1;
-  }
+  bool pairs() const { return dx_ == 1; }
 
   // read() of the cell from locate_lanes, in lane 0, bit for bit: the four x interpolations in
   // one register, then the two y ones, then z, each lane doing read()'s operations in its order.
@@ -104,17 +127,8 @@ class CellSampler {
     const __m128 r1 =
         _mm_loadh_pi(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + dz_))),
                      reinterpret_cast<const __m64*>(p + dz_ + dy_));
-    const __m128 lo = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c10 c01 c11 at x
-    const __m128 hi = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(3, 1, 3, 1));  // and at x + 1
-    const __m128 fx = _mm_shuffle_ps(frac, frac, 0x00);
-    const __m128 cx = _mm_add_ps(lo, _mm_mul_ps(fx, _mm_sub_ps(hi, lo)));
-    const __m128 y0 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c01
-    const __m128 y1 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(3, 1, 3, 1));  // c10 c11
-    const __m128 fy = _mm_shuffle_ps(frac, frac, 0x55);
-    const __m128 cy = _mm_add_ps(y0, _mm_mul_ps(fy, _mm_sub_ps(y1, y0)));  // c0 c1
-    const __m128 c1 = _mm_shuffle_ps(cy, cy, 0x55);
-    const __m128 fz = _mm_shuffle_ps(frac, frac, 0xaa);
-    return _mm_add_ss(cy, _mm_mul_ss(fz, _mm_sub_ss(c1, cy)));
+    return trilinear_pairs(r0, r1, _mm_shuffle_ps(frac, frac, 0x00),
+                           _mm_shuffle_ps(frac, frac, 0x55), _mm_shuffle_ps(frac, frac, 0xaa));
   }
   // Four samples at once, sample j in lane j of every register (structure of arrays).
   struct Cells4 {
@@ -133,9 +147,7 @@ class CellSampler {
   }
 
   // True when read4 applies: pairs(), and every index inside the block fits 32 bits.
-  bool quads() const {
-    return pairs() && count_ < (std::ptrdiff_t{1} << 31);
-  }
+  bool quads() const { return pairs() && count_ < (std::ptrdiff_t{1} << 31); }
 
   // read_lanes for the four cells, lane j for cell j, bit for bit: the same interpolations of
   // the same corner values in the same order, done for four cells at once. Requires quads() and
@@ -168,7 +180,6 @@ class CellSampler {
     const __m128 c0 = lerp(c.fy, c00, c10), c1 = lerp(c.fy, c01, c11);
     return lerp(c.fz, c0, c1);
   }
-#endif
 
   // What vector code elsewhere needs to read the block as read4 does: the first voxel, the
   // strides of y and z, the block's lo corner and size, and locate's clamp (hi) and cap per axis.
@@ -185,13 +196,9 @@ class CellSampler {
 
   float read(const Cell& c) const {
     const float* p = base_ + (offset0_ + c.x + c.y * sy_ + c.z * sz_);
-    const float c00 = p[0] + c.fx * (p[dx_] - p[0]);
-    const float c10 = p[dy_] + c.fx * (p[dy_ + dx_] - p[dy_]);
-    const float c01 = p[dz_] + c.fx * (p[dz_ + dx_] - p[dz_]);
-    const float c11 = p[dz_ + dy_] + c.fx * (p[dz_ + dy_ + dx_] - p[dz_ + dy_]);
-    const float c0 = c00 + c.fy * (c10 - c00);
-    const float c1 = c01 + c.fy * (c11 - c01);
-    return c0 + c.fz * (c1 - c0);
+    const float corners[8] = {p[0],   p[dx_],       p[dy_],       p[dy_ + dx_],
+                              p[dz_], p[dz_ + dx_], p[dz_ + dy_], p[dz_ + dy_ + dx_]};
+    return trilinear(corners, c.fx, c.fy, c.fz);
   }
 
   // The gradient of the field at a located position, in index units and doubled (no 0.5): the
@@ -201,12 +208,10 @@ class CellSampler {
   // field itself (a shift by one voxel keeps the fractions); at its faces it is one-sided. Reads
   // voxels from cell - 1 to cell + 2 on each axis.
   glm::vec3 central_differences(const Cell& c) const {
-#if defined(__SSE2__)
     if (c.x >= 1 && c.y >= 1 && c.z >= 1 && c.x + 3 <= dims_.x && c.y + 3 <= dims_.y &&
         c.z + 3 <= dims_.z) {
       return central_differences_inside(c);
     }
-#endif
     // Offsets of the voxels cell - 1 .. cell + 2 along each axis (index 1 is the cell's corner).
     std::ptrdiff_t ox[4], oy[4], oz[4];
     for (int i = 0; i < 4; ++i) {
@@ -228,19 +233,10 @@ class CellSampler {
       gy[n] = v(a, b + 1, d) - v(a, b - 1, d);
       gz[n] = v(a, b, d + 1) - v(a, b, d - 1);
     }
-    const auto lerp = [&](const float* g) {
-      const float c00 = g[0] + c.fx * (g[1] - g[0]);
-      const float c10 = g[2] + c.fx * (g[3] - g[2]);
-      const float c01 = g[4] + c.fx * (g[5] - g[4]);
-      const float c11 = g[6] + c.fx * (g[7] - g[6]);
-      const float c0 = c00 + c.fy * (c10 - c00);
-      const float c1 = c01 + c.fy * (c11 - c01);
-      return c0 + c.fz * (c1 - c0);
-    };
-    return {lerp(gx), lerp(gy), lerp(gz)};
+    return {trilinear(gx, c.fx, c.fy, c.fz), trilinear(gy, c.fx, c.fy, c.fz),
+            trilinear(gz, c.fx, c.fy, c.fz)};
   }
 
-#if defined(__SSE2__)
   // central_differences for a cell whose neighbours are all inside the volume (no clamping), bit
   // for bit: the same differences, each interpolated as read_lanes interpolates corner values.
   glm::vec3 central_differences_inside(const Cell& c) const {
@@ -265,18 +261,10 @@ class CellSampler {
     const __m128 zb = _mm_sub_ps(pairs(p + 2 * z, p + 2 * z + y), pairs(p, p + y));
     const __m128 fx = _mm_set1_ps(c.fx), fy = _mm_set1_ps(c.fy), fz = _mm_set1_ps(c.fz);
     const auto lerp = [&](__m128 a, __m128 b) {
-      const __m128 lo = _mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c10 c01 c11 at x
-      const __m128 hi = _mm_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1));  // and at x + 1
-      const __m128 cx = _mm_add_ps(lo, _mm_mul_ps(fx, _mm_sub_ps(hi, lo)));
-      const __m128 y0 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c01
-      const __m128 y1 = _mm_shuffle_ps(cx, cx, _MM_SHUFFLE(3, 1, 3, 1));  // c10 c11
-      const __m128 cy = _mm_add_ps(y0, _mm_mul_ps(fy, _mm_sub_ps(y1, y0)));
-      const __m128 c1 = _mm_shuffle_ps(cy, cy, 0x55);
-      return _mm_cvtss_f32(_mm_add_ss(cy, _mm_mul_ss(fz, _mm_sub_ss(c1, cy))));
+      return _mm_cvtss_f32(trilinear_pairs(a, b, fx, fy, fz));
     };
     return {lerp(xa, xb), lerp(ya, yb), lerp(za, zb)};
   }
-#endif
 
   glm::ivec3 cell(const glm::vec3& u, glm::vec3* frac) const {
     const Cell c = locate(u.x, u.y, u.z);
@@ -288,9 +276,7 @@ class CellSampler {
     return read({cell.x, cell.y, cell.z, f.x, f.y, f.z});
   }
 
-  float sample(const glm::vec3& u) const {
-    return read(locate(u.x, u.y, u.z));
-  }
+  float sample(const glm::vec3& u) const { return read(locate(u.x, u.y, u.z)); }
 
  private:
   const float* base_ = nullptr;
@@ -298,7 +284,6 @@ class CellSampler {
   std::ptrdiff_t sy_ = 0, sz_ = 0, dx_ = 0, dy_ = 0, dz_ = 0;
   float hi_x_ = 0.0f, hi_y_ = 0.0f, hi_z_ = 0.0f;
   int cap_x_ = 0, cap_y_ = 0, cap_z_ = 0;
-#if defined(__SSE2__)
   // One axis of locate_lanes, four positions at once.
   static void locate_axis(__m128 u, __m128 hi, __m128 cap, __m128i* cell, __m128* frac) {
     const __m128 c = _mm_min_ps(hi, _mm_max_ps(_mm_setzero_ps(), u));
@@ -312,7 +297,6 @@ class CellSampler {
   __m128 cap4_x_ = _mm_setzero_ps(), cap4_y_ = _mm_setzero_ps(), cap4_z_ = _mm_setzero_ps();
   __m128i lo4_x_ = _mm_setzero_si128(), lo4_y_ = _mm_setzero_si128(), lo4_z_ = _mm_setzero_si128();
   __m128i size4_x_ = _mm_setzero_si128(), size4_y_ = _mm_setzero_si128();
-#endif
   std::ptrdiff_t count_ = 0;  // voxels in the block
   glm::ivec3 lo_{0}, size_{0};
   glm::ivec3 dims_{0};  // the volume's

@@ -6,9 +6,7 @@
 #include <limits>
 #include <tuple>
 
-#if defined(__SSE2__)
 #include <emmintrin.h>
-#endif
 
 #include "workers.h"
 
@@ -88,7 +86,6 @@ void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
       float* const near = near_.data() + row;
       float* const far = far_.data() + row;
       std::size_t i = 0;
-#if defined(__SSE2__)
       const __m128 lx = _mm_set1_ps(lo.x), ly = _mm_set1_ps(lo.y), lz = _mm_set1_ps(lo.z);
       const __m128 hx = _mm_set1_ps(hi.x), hy = _mm_set1_ps(hi.y), hz = _mm_set1_ps(hi.z);
       const __m128 dn = _mm_set1_ps(m.depths.x), df = _mm_set1_ps(m.depths.y);
@@ -112,7 +109,6 @@ void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
         _mm_storeu_ps(far + i,
                       _mm_or_ps(_mm_and_ps(hit, _mm_max_ps(f, t1)), _mm_andnot_ps(hit, f)));
       }
-#endif
       for (; i < count; ++i) {
         if (near[i] <= m.depths.x && far[i] >= m.depths.y) continue;
         const std::size_t p = row + i;

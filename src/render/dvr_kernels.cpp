@@ -5,30 +5,22 @@
 #include <limits>
 
 #include "block_caster.h"
-#if defined(__SSE2__)
 #include "dvr_lanes.h"
-#endif
 
 namespace deltacast::detail {
 
 namespace {
 
-// Front-to-back accumulation of premultiplied RGBA: acc += (1 - acc.a) * s, per channel in float,
-// the same operations whether done four channels at once or one by one.
-#if defined(__SSE2__)
+// Front-to-back accumulation of premultiplied RGBA, four channels at once (over_lanes).
 class Accumulator {
  public:
   // `light(s)` returns the sample s lit (or s itself, unshaded).
   template <class Light>
   void add_lookup(const StepTable& table, float value, const Light& light) {
     const StepTable::Entry e = table.entry(value);
-    const float* p = table.data() + 4 * static_cast<std::ptrdiff_t>(e.i);
-    const __m128 a = _mm_loadu_ps(p), b = _mm_loadu_ps(p + 4);
-    const __m128 s = light(_mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(e.f), _mm_sub_ps(b, a))));
-    const __m128 w = _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(acc_, acc_, 0xff));
-    acc_ = _mm_add_ps(acc_, _mm_mul_ps(w, s));
+    acc_ = over_lanes(acc_, light(table_sample(table, e.i, e.f)));
   }
-  float alpha() const { return _mm_cvtss_f32(_mm_shuffle_ps(acc_, acc_, 0xff)); }
+  float alpha() const { return alpha_of(acc_); }
   Rgba rgba() const {
     alignas(16) float v[4];
     _mm_store_ps(v, acc_);
@@ -38,20 +30,6 @@ class Accumulator {
  private:
   __m128 acc_ = _mm_setzero_ps();
 };
-#else
-class Accumulator {
- public:
-  template <class Light>
-  void add_lookup(const StepTable& table, float value, const Light& light) {
-    acc_ += (1.0f - acc_.a) * light(table.lookup(value));
-  }
-  float alpha() const { return acc_.a; }
-  Rgba rgba() const { return {acc_.r, acc_.g, acc_.b, acc_.a}; }
-
- private:
-  glm::vec4 acc_{0.0f};
-};
-#endif
 
 }  // namespace
 
@@ -72,19 +50,9 @@ Rgba BlockCaster::cast_dvr(const RaySetup& r, std::int64_t k_lo, std::int64_t k_
     ++taken;
     if (shade_) {
       // Only samples that add something are lit: a transparent one adds zero either way.
-#if defined(__SSE2__)
       acc.add_lookup(table_, sampler_.read(c), [&](__m128 s) {
-        if (!(alpha_of(s) > 0.0f)) return s;
-        ++stats.shadings;
-        return lit_sample(s, dvr_light(r, k));
+        return lit_if_seen(s, stats, [&] { return dvr_light(r, k); });
       });
-#else
-      acc.add_lookup(table_, sampler_.read(c), [&](const glm::vec4& s) {
-        if (!(s.a > 0.0f)) return s;
-        ++stats.shadings;
-        return light_premultiplied(s, dvr_light(r, k));
-      });
-#endif
     } else {
       acc.add_lookup(table_, sampler_.read(c), [](const auto& s) { return s; });
     }
@@ -100,7 +68,6 @@ LightTerms BlockCaster::dvr_light(const RaySetup& r, std::int64_t k) const {
   return dvr_light_terms(g * half_inv_spacing_, r.dir, settings_.iso, specular_floor_);
 }
 
-#if defined(__SSE2__)
 int BlockCaster::accumulate_batch(const RaySetup& r, std::int64_t k, const std::int32_t* e,
                                   const float* f, int m, unsigned clear, float art, __m128* acc,
                                   bool* done, RenderStats& stats) const {
@@ -109,10 +76,7 @@ int BlockCaster::accumulate_batch(const RaySetup& r, std::int64_t k, const std::
                               [](int, __m128 s) { return s; });
   }
   return accumulate_leading(table_, e, f, m, clear, art, acc, done, [&](int b, __m128 s) {
-    // Only samples that add something are lit: a transparent one adds zero either way.
-    if (!(alpha_of(s) > 0.0f)) return s;
-    ++stats.shadings;
-    return lit_sample(s, dvr_light(r, k + b));
+    return lit_if_seen(s, stats, [&] { return dvr_light(r, k + b); });
   });
 }
 
@@ -202,6 +166,5 @@ Rgba BlockCaster::cast_dvr_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
   _mm_store_ps(rgba, acc);
   return {rgba[0], rgba[1], rgba[2], rgba[3]};
 }
-#endif
 
 }  // namespace deltacast::detail

@@ -290,9 +290,7 @@ Rgba BlockCaster::cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int
         }
         if (lanes != 0) dvr_light8(headlight, nx, ny, nz, fx, fy, fz, lanes, colour, specular);
         j = accumulate_leading(table_, e, f, m, clear, art, &acc, &done, [&](int b, __m128 s) {
-          if (!(alpha_of(s) > 0.0f)) return s;
-          ++stats.shadings;
-          return lit_sample(s, LightTerms{colour[b], specular[b]});
+          return lit_if_seen(s, stats, [&] { return LightTerms{colour[b], specular[b]}; });
         });
       } else {
         j = accumulate_batch(r, k, e, f, m, clear, art, &acc, &done, stats);

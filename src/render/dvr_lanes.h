@@ -8,6 +8,7 @@
 
 #include <emmintrin.h>
 
+#include "deltacast/ray_caster.h"
 #include "deltacast/transfer_function.h"
 #include "shading.h"
 
@@ -30,6 +31,29 @@ inline float alpha_of(__m128 s) {
   return _mm_cvtss_f32(_mm_shuffle_ps(s, s, 0xff));
 }
 
+// Shaded dvr: s lit by the terms `terms()` gives, counted in stats, when it adds something; a
+// transparent sample adds zero either way and is neither lit nor counted.
+template <class Terms>
+inline __m128 lit_if_seen(__m128 s, RenderStats& stats, const Terms& terms) {
+  if (!(alpha_of(s) > 0.0f)) return s;
+  ++stats.shadings;
+  return lit_sample(s, terms());
+}
+
+// StepTable::lookup's sample between entries i and i + 1 with weight f, four channels at once.
+inline __m128 table_sample(const StepTable& table, std::ptrdiff_t i, float f) {
+  const float* p = table.data() + 4 * i;
+  const __m128 lo = _mm_loadu_ps(p), hi = _mm_loadu_ps(p + 4);
+  return _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f), _mm_sub_ps(hi, lo)));
+}
+
+// over() (image.h) of the accumulated acc in front of the premultiplied sample s, four channels
+// at once: acc + (1 - acc.a) * s per channel.
+inline __m128 over_lanes(__m128 acc, __m128 s) {
+  return _mm_add_ps(acc,
+                    _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(acc, acc, 0xff)), s));
+}
+
 // The accumulation of a batch of samples (cast_dvr_lanes and cast_dvr_lanes8): the leading m,
 // in order, but for those marked in `clear`, which add nothing; sample b's table entries are e[b]
 // and e[b] + 1 with weight f[b] (StepTable::lookup). Returns the samples taken: m, or up to the one
@@ -39,16 +63,12 @@ template <class Light>
 inline int accumulate_leading(const StepTable& table, const std::int32_t* e, const float* f, int m,
                               unsigned clear, float art, __m128* acc, bool* done,
                               const Light& light) {
-  const __m128 one = _mm_set1_ps(1.0f);
   __m128 a = *acc;
   int taken = m;
   for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
     const int b = __builtin_ctz(todo);
-    const float* p = table.data() + 4 * static_cast<std::ptrdiff_t>(e[b]);
-    const __m128 lo = _mm_loadu_ps(p), hi = _mm_loadu_ps(p + 4);
-    const __m128 s = light(b, _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f[b]), _mm_sub_ps(hi, lo))));
-    a = _mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(a, a, 0xff)), s));
-    if (_mm_cvtss_f32(_mm_shuffle_ps(a, a, 0xff)) >= art) {
+    a = over_lanes(a, light(b, table_sample(table, e[b], f[b])));
+    if (alpha_of(a) >= art) {
       *done = true;
       taken = b + 1;
       break;

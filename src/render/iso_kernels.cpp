@@ -14,7 +14,7 @@ namespace deltacast::detail {
 Rgba BlockCaster::cast_iso(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                            RenderStats& stats) const {
   const IsoSettings& iso = settings_.iso;
-  glm::vec4 acc(0.0f);
+  Rgba acc;
   std::uint64_t taken = 0;
   bool have_prev = false;   // the side of sample k-1 is known
   bool prev_value = false;  // and so is its value, in prev
@@ -47,22 +47,21 @@ Rgba BlockCaster::cast_iso(const RaySetup& r, std::int64_t k_lo, std::int64_t k_
     ++k;
   }
   stats.samples += taken;
-  return {acc.r, acc.g, acc.b, acc.a};
+  return acc;
 }
 
 bool BlockCaster::add_crossing(const RaySetup& r, std::int64_t k, bool prev_known, float prev,
-                               float v, glm::vec4* acc, RenderStats& stats) const {
+                               float v, Rgba* acc, RenderStats& stats) const {
   ++stats.shadings;
   const IsoSettings& iso = settings_.iso;
   if (!prev_known) prev = sampler_.sample(position(r, k - 1));
   const glm::vec3 hit = refine(r, k, prev, v);
   const glm::vec3 colour = shade_surface(voxels_.gradient_index(hit), r.dir, iso);
   const float a = iso.opacity;
-  *acc += (1.0f - acc->a) * glm::vec4(colour * a, a);
+  *acc = over(*acc, {colour.r * a, colour.g * a, colour.b * a, a});  // front to back
   return acc->a >= settings_.art_threshold;
 }
 
-#if defined(__SSE2__)
 Rgba BlockCaster::cast_iso_lanes(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                                  RenderStats& stats) const {
   const __m128 o = _mm_load_ps(r.origin4), d = _mm_load_ps(r.dir4);
@@ -72,7 +71,7 @@ Rgba BlockCaster::cast_iso_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
   };
   const float iso = settings_.iso.value;
   const bool skipping = skipping_;
-  glm::vec4 acc(0.0f);
+  Rgba acc;
   std::uint64_t taken = 0;
   bool have_prev = false;   // the side of sample k-1 is known
   bool prev_value = false;  // and so is its value, in prev
@@ -131,9 +130,8 @@ Rgba BlockCaster::cast_iso_lanes(const RaySetup& r, std::int64_t k_lo, std::int6
     }
   }
   stats.samples += taken;
-  return {acc.r, acc.g, acc.b, acc.a};
+  return acc;
 }
-#endif
 
 // The crossing between samples k-1 (value a) and k (value b): a linear estimate improved by one
 // step of regula falsi on the interpolated field.

@@ -125,7 +125,6 @@ std::int64_t corrected_run_end(std::int64_t k, std::int64_t m, const InNode& in_
 // from k to the cell is monotone), so the samples of one node form a run of k. The run's end is
 // estimated from where the ray leaves the node and then checked against the computed positions;
 // an estimate that falls short only costs another step.
-#if defined(__SSE2__)
 // The node's exit along the three axes at once, in lanes 0-2 (lane 3 never valid), and the
 // sample estimate by a multiply with 1 / dt: both only estimates, which the checks make exact.
 std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64_t k_end,
@@ -180,44 +179,5 @@ std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64
     if (skip_[brick] != flag) return k;
   }
 }
-#else
-std::int64_t BlockCaster::skip_end(const RaySetup& r, std::int64_t k, std::int64_t k_end,
-                                   std::uint8_t flag) const {
-  CellSampler::Cell cell = locate(r, k);
-  assert(brick_flag(cell) == flag);
-  for (;;) {
-    const int shift = MinMaxOctree::kBrickShift + skip_level_[brick_index(cell)];
-    const int nx = (cell.x - lo_.x) >> shift, ny = (cell.y - lo_.y) >> shift,
-              nz = (cell.z - lo_.z) >> shift;
-    float t_exit = std::numeric_limits<float>::infinity();
-    const auto exit_axis = [&](float d, float o, float inv, int lo, int node, int cap) {
-      if (d > 0.0f) {
-        const int c_hi = lo + ((node + 1) << shift);
-        if (c_hi <= cap) t_exit = std::min(t_exit, (static_cast<float>(c_hi) - o) * inv);
-      } else if (d < 0.0f) {
-        const int c_lo = lo + (node << shift);
-        if (c_lo > 0) t_exit = std::min(t_exit, (static_cast<float>(c_lo) - o) * inv);
-      }
-    };
-    exit_axis(r.u_dir.x, r.u_origin.x, r.inv_u_dir.x, lo_.x, nx, cap_.x);
-    exit_axis(r.u_dir.y, r.u_origin.y, r.inv_u_dir.y, lo_.y, ny, cap_.y);
-    exit_axis(r.u_dir.z, r.u_origin.z, r.inv_u_dir.z, lo_.z, nz, cap_.z);
-    const float x = (t_exit - r.t0) / dt_;
-    // x >= 0 but for rounding, where truncation only errs high, which the check below corrects.
-    std::int64_t m = x < static_cast<float>(k_end) ? static_cast<std::int64_t>(x) + 1 : k_end + 1;
-    m = std::max(m, k + 1);
-    const auto in_node = [&](std::int64_t j) {
-      const CellSampler::Cell c = locate(r, j);
-      return ((c.x - lo_.x) >> shift) == nx && ((c.y - lo_.y) >> shift) == ny &&
-             ((c.z - lo_.z) >> shift) == nz;
-    };
-    m = corrected_run_end(k, m, in_node);
-    if (m > k_end) return m;
-    k = m;
-    cell = locate(r, k);
-    if (brick_flag(cell) != flag) return k;
-  }
-}
-#endif
 
 }  // namespace deltacast::detail

@@ -41,7 +41,6 @@ TEST(MinMaxOctree, ConstantVolumeHasPointRanges) {
   }
 }
 
-#if defined(__SSE2__)
 // Four samples at once (CellSampler::locate4, read4) give each lane exactly the cell and value of
 // one sample at a time (locate_lanes, read_lanes, VoxelBlock::sample_index), in a block at the
 // grid's origin, where positions off the grid are clamped, and in one inside the grid.
@@ -84,7 +83,6 @@ TEST(CellSampler, FourAtOnceEqualsOneAtATime) {
     }
   }
 }
-#endif
 
 // Every interpolated value at a position within reach of the block lies in the range of the node
 // that holds its cell, at every level: what makes skipping exact.
@@ -106,7 +104,6 @@ TEST(MinMaxOctree, RangesBoundEveryInterpolatedValue) {
       const glm::ivec3 cell = sampler.cell(u, &f);
       const float v = sampler.at(cell, f);
       EXPECT_EQ(v, voxels.sample_index(u));  // the fast path reads exactly what VoxelBlock does
-#if defined(__SSE2__)
       {
         __m128i lane_cell;
         __m128 lane_frac;
@@ -117,7 +114,6 @@ TEST(MinMaxOctree, RangesBoundEveryInterpolatedValue) {
         ASSERT_TRUE(sampler.pairs());
         EXPECT_EQ(_mm_cvtss_f32(sampler.read_lanes(lane_cell, lane_frac)), v);
       }
-#endif
       for (int level = 0; level < octree.levels(); ++level) {
         const glm::ivec3 node = (cell - box.lo) >> (MinMaxOctree::kBrickShift + level);
         ASSERT_TRUE(glm::all(glm::lessThan(node, octree.node_counts(level))));
