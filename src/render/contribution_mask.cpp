@@ -126,6 +126,121 @@ void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
   }
 }
 
+// The nodes to mark: descending from the root only into nodes that may contribute, a node is
+// marked whole when it is a brick, small on screen, or whole (its children would mark about the
+// same pixels). With threads > 1 the subtrees at level defer_level are visited by the threads in
+// turn; the caller's sort makes the order they are found in irrelevant.
+std::vector<ContributionMask::Mark> ContributionMask::collect_marks(const Camera& camera,
+                                                                    const BlockCaster& caster,
+                                                                    int threads,
+                                                                    RenderStats& stats) const {
+  const MinMaxOctree& octree = *caster.octree();
+  const GridInfo& grid = caster.grid();
+  const std::vector<std::uint8_t>& skip = caster.skippable();
+  const std::vector<std::uint8_t>& whole = caster.whole();
+  struct Node {
+    int level;
+    glm::ivec3 index;
+  };
+  // Collects the nodes to mark below `node` in `out`; with `defer`, the nodes at level
+  // `defer_level` are left in it instead.
+  const int defer_level = std::max(octree.levels() - 1 - kSharedLevels, 0);
+  const auto visit = [&](const auto& self, int level, glm::ivec3 node, std::vector<Mark>& out,
+                         std::vector<Node>* defer) -> void {
+    if (defer != nullptr && level == defer_level) {
+      defer->push_back({level, node});
+      return;
+    }
+    const std::size_t offset = octree.node_offset(level, node);
+    if (skip[offset] != 0) return;
+    Mark m;
+    m.box = octree.node_world_box(grid, level, node);
+    m.rect = intersect(camera.bounding_rect(m.box, &m.depths), rect_);
+    if (m.rect.empty()) return;
+    if (level == 0 || m.rect.area() <= kMarkWholeAreaPx || whole[offset] != 0) {
+      out.push_back(m);
+      return;
+    }
+    const glm::ivec3 n = octree.node_counts(level - 1);
+    for (int dz = 0; dz < 2; ++dz) {
+      for (int dy = 0; dy < 2; ++dy) {
+        for (int dx = 0; dx < 2; ++dx) {
+          const glm::ivec3 c = 2 * node + glm::ivec3(dx, dy, dz);
+          if (glm::all(glm::lessThan(c, n))) self(self, level - 1, c, out, defer);
+        }
+      }
+    }
+  };
+  std::vector<Mark> marks;
+  const glm::ivec3 root(0);
+  if (threads == 1) {
+    visit(visit, octree.levels() - 1, root, marks, nullptr);
+    return marks;
+  }
+  std::vector<Node> subtrees;
+  visit(visit, octree.levels() - 1, root, marks, &subtrees);
+  std::vector<std::vector<Mark>> found(subtrees.size());
+  std::atomic<std::size_t> next{0};
+  detail::run_workers(
+      threads,
+      [&](RenderStats&) {
+        for (std::size_t i = next++; i < subtrees.size(); i = next++) {
+          visit(visit, subtrees[i].level, subtrees[i].index, found[i], nullptr);
+        }
+      },
+      stats);
+  for (const std::vector<Mark>& f : found) marks.insert(marks.end(), f.begin(), f.end());
+  return marks;
+}
+
+// Per row of the rect, the columns [x, y) that some node's rectangle covers: the only pixels
+// whose rays mark_rays tests.
+std::vector<glm::ivec2> ContributionMask::column_spans(const std::vector<Mark>& marks) const {
+  std::vector<glm::ivec2> spans(static_cast<std::size_t>(rect_.height()),
+                                glm::ivec2(rect_.x1, rect_.x0));
+  for (const Mark& m : marks) {
+    for (int y = m.rect.y0; y < m.rect.y1; ++y) {
+      glm::ivec2& span = spans[static_cast<std::size_t>(y - rect_.y0)];
+      span = {std::min(span.x, m.rect.x0), std::max(span.y, m.rect.x1)};
+    }
+  }
+  return spans;
+}
+
+void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, int threads,
+                            RenderStats& stats) {
+  std::vector<Mark> marks = collect_marks(camera, caster, threads, stats);
+  const bool perspective = !camera.spec().orthographic;
+  std::vector<float> ray_data;
+  std::vector<glm::ivec2> spans;
+  if (perspective) {
+    ray_data.resize(4 * near_.size());
+    spans = column_spans(marks);
+    // Nearest first; ties broken by the box, so the order (and which pixel tests the depth
+    // check saves) is the same whatever order the threads collected the nodes in.
+    std::sort(marks.begin(), marks.end(), [](const Mark& a, const Mark& b) {
+      return std::tie(a.depths.x, a.box.lo.x, a.box.lo.y, a.box.lo.z, a.box.hi.x, a.box.hi.y,
+                      a.box.hi.z) < std::tie(b.depths.x, b.box.lo.x, b.box.lo.y, b.box.lo.z,
+                                             b.box.hi.x, b.box.hi.y, b.box.hi.z);
+    });
+  }
+  // Each thread marks the rows of its phase, so no two write the same pixel.
+  std::atomic<int> next_phase{0};
+  detail::run_workers(
+      threads,
+      [&](RenderStats&) {
+        const int phase = next_phase++;
+        if (perspective) {
+          set_up_rays(camera, phase, threads, spans, ray_data);
+          mark_rays(camera, caster.grid(), marks, ray_data, phase, threads);
+        } else {
+          // Every pixel of a node's rectangle, with the node's depth range.
+          for (const Mark& m : marks) mark_rect(m, phase, threads);
+        }
+      },
+      stats);
+}
+
 ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& caster,
                                    const Rect& rect, int threads, RenderStats* stats)
     : rect_(rect),
@@ -141,100 +256,7 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
     std::fill(near_.begin(), near_.end(), -std::numeric_limits<float>::infinity());
     std::fill(far_.begin(), far_.end(), std::numeric_limits<float>::infinity());
   } else {
-    const MinMaxOctree& octree = *caster.octree();
-    const GridInfo& grid = caster.grid();
-    const std::vector<std::uint8_t>& skip = caster.skippable();
-    const std::vector<std::uint8_t>& whole = caster.whole();
-    struct Node {
-      int level;
-      glm::ivec3 index;
-    };
-    // Descend from a node only into nodes that may contribute, collecting those to mark in
-    // `out`; with `defer`, the nodes at level `defer_level` are left in it instead.
-    const int defer_level = std::max(octree.levels() - 1 - kSharedLevels, 0);
-    const auto visit = [&](const auto& self, int level, glm::ivec3 node, std::vector<Mark>& out,
-                           std::vector<Node>* defer) -> void {
-      if (defer != nullptr && level == defer_level) {
-        defer->push_back({level, node});
-        return;
-      }
-      const std::size_t offset = octree.node_offset(level, node);
-      if (skip[offset] != 0) return;
-      Mark m;
-      m.box = octree.node_world_box(grid, level, node);
-      m.rect = intersect(camera.bounding_rect(m.box, &m.depths), rect);
-      if (m.rect.empty()) return;
-      // Its children would mark about the same pixels when they all may contribute.
-      if (level == 0 || m.rect.area() <= kMarkWholeAreaPx || whole[offset] != 0) {
-        out.push_back(m);
-        return;
-      }
-      const glm::ivec3 n = octree.node_counts(level - 1);
-      for (int dz = 0; dz < 2; ++dz) {
-        for (int dy = 0; dy < 2; ++dy) {
-          for (int dx = 0; dx < 2; ++dx) {
-            const glm::ivec3 c = 2 * node + glm::ivec3(dx, dy, dz);
-            if (glm::all(glm::lessThan(c, n))) self(self, level - 1, c, out, defer);
-          }
-        }
-      }
-    };
-    std::vector<Mark> marks;
-    const glm::ivec3 root(0);
-    if (threads == 1) {
-      visit(visit, octree.levels() - 1, root, marks, nullptr);
-    } else {
-      std::vector<Node> subtrees;
-      visit(visit, octree.levels() - 1, root, marks, &subtrees);
-      std::vector<std::vector<Mark>> found(subtrees.size());
-      std::atomic<std::size_t> next{0};
-      detail::run_workers(
-          threads,
-          [&](RenderStats&) {
-            for (std::size_t i = next++; i < subtrees.size(); i = next++) {
-              visit(visit, subtrees[i].level, subtrees[i].index, found[i], nullptr);
-            }
-          },
-          worker_stats);
-      for (const std::vector<Mark>& f : found) marks.insert(marks.end(), f.begin(), f.end());
-    }
-    const bool perspective = !camera.spec().orthographic;
-    std::vector<float> ray_data;
-    // Per row of the rect, the columns [x, y) that some node's rectangle covers: the only pixels
-    // whose rays mark_rays tests.
-    std::vector<glm::ivec2> spans;
-    if (perspective) {
-      ray_data.resize(4 * near_.size());
-      spans.assign(static_cast<std::size_t>(rect.height()), glm::ivec2(rect.x1, rect.x0));
-      for (const Mark& m : marks) {
-        for (int y = m.rect.y0; y < m.rect.y1; ++y) {
-          glm::ivec2& span = spans[static_cast<std::size_t>(y - rect.y0)];
-          span = {std::min(span.x, m.rect.x0), std::max(span.y, m.rect.x1)};
-        }
-      }
-      // Nearest first; ties broken by the box, so the order (and which pixel tests the depth
-      // check saves) is the same whatever order the threads collected the nodes in.
-      std::sort(marks.begin(), marks.end(), [](const Mark& a, const Mark& b) {
-        return std::tie(a.depths.x, a.box.lo.x, a.box.lo.y, a.box.lo.z, a.box.hi.x, a.box.hi.y,
-                        a.box.hi.z) < std::tie(b.depths.x, b.box.lo.x, b.box.lo.y, b.box.lo.z,
-                                               b.box.hi.x, b.box.hi.y, b.box.hi.z);
-      });
-    }
-    // Each thread marks the rows of its phase, so no two write the same pixel.
-    std::atomic<int> next_phase{0};
-    detail::run_workers(
-        threads,
-        [&](RenderStats&) {
-          const int phase = next_phase++;
-          if (perspective) {
-            set_up_rays(camera, phase, threads, spans, ray_data);
-            mark_rays(camera, grid, marks, ray_data, phase, threads);
-          } else {
-            // Every pixel of a node's rectangle, with the node's depth range.
-            for (const Mark& m : marks) mark_rect(m, phase, threads);
-          }
-        },
-        worker_stats);
+    mark(camera, caster, threads, worker_stats);
   }
   const int h = rect.height();
   for (int y = 0; y < h; ++y) {

@@ -65,6 +65,11 @@ class ContributionMask {
     Rect rect;
     glm::vec2 depths;
   };
+  std::vector<Mark> collect_marks(const Camera& camera, const BlockCaster& caster, int threads,
+                                  RenderStats& stats) const;
+  std::vector<glm::ivec2> column_spans(const std::vector<Mark>& marks) const;
+  // Marks the pixels and depths of every node that may contribute, with `threads` threads.
+  void mark(const Camera& camera, const BlockCaster& caster, int threads, RenderStats& stats);
   // Rows y of the rect with (y - rect.y0) % stride == phase only.
   void mark_rect(const Mark& m, int phase, int stride);
   void set_up_rays(const Camera& camera, int phase, int stride,

@@ -74,6 +74,19 @@ DELTACAST_AVX2 void gather_pairs(const float* base, __m256i at, __m256* first, _
   *second = lanes_in_order(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1)));
 }
 
+// The leading m lanes but those in `clear` whose step-table sample (entries e[b], e[b] + 1, weight
+// f[b]) has some opacity, alpha interpolated as accumulate_leading does.
+DELTACAST_AVX2 unsigned seen_lanes(const StepTable& table, const std::int32_t* e, const float* f,
+                                   int m, unsigned clear) {
+  unsigned lanes = 0;
+  for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
+    const int b = __builtin_ctz(todo);
+    const float* p = table.data() + 4 * static_cast<std::ptrdiff_t>(e[b]);
+    if (p[3] + f[b] * (p[7] - p[3]) > 0.0f) lanes |= 1u << b;
+  }
+  return lanes;
+}
+
 #undef DELTACAST_AVX2
 
 // What the shaded kernel's lighting reads of the caster: the block's layout, the volume's dims,
@@ -252,21 +265,15 @@ Rgba BlockCaster::cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int
               _mm256_add_epi32(_mm256_sub_epi32(ny, vlo_y),
                                _mm256_mullo_epi32(_mm256_sub_epi32(nz, vlo_z), size_y)),
               size_x));
-      const __m256 v000 = _mm256_i32gather_ps(base, at, 4);
-      const __m256 v100 = _mm256_i32gather_ps(base + 1, at, 4);
-      const __m256 v010 = _mm256_i32gather_ps(base + v.dy, at, 4);
-      const __m256 v110 = _mm256_i32gather_ps(base + v.dy + 1, at, 4);
-      const __m256 v001 = _mm256_i32gather_ps(base + v.dz, at, 4);
-      const __m256 v101 = _mm256_i32gather_ps(base + v.dz + 1, at, 4);
-      const __m256 v011 = _mm256_i32gather_ps(base + v.dz + v.dy, at, 4);
-      const __m256 v111 = _mm256_i32gather_ps(base + v.dz + v.dy + 1, at, 4);
-      const __m256 c00 = _mm256_add_ps(v000, _mm256_mul_ps(fx, _mm256_sub_ps(v100, v000)));
-      const __m256 c10 = _mm256_add_ps(v010, _mm256_mul_ps(fx, _mm256_sub_ps(v110, v010)));
-      const __m256 c01 = _mm256_add_ps(v001, _mm256_mul_ps(fx, _mm256_sub_ps(v101, v001)));
-      const __m256 c11 = _mm256_add_ps(v011, _mm256_mul_ps(fx, _mm256_sub_ps(v111, v011)));
-      const __m256 c0 = _mm256_add_ps(c00, _mm256_mul_ps(fy, _mm256_sub_ps(c10, c00)));
-      const __m256 c1 = _mm256_add_ps(c01, _mm256_mul_ps(fy, _mm256_sub_ps(c11, c01)));
-      const __m256 value = _mm256_add_ps(c0, _mm256_mul_ps(fz, _mm256_sub_ps(c1, c0)));
+      const __m256 corner[8] = {_mm256_i32gather_ps(base, at, 4),
+                                _mm256_i32gather_ps(base + 1, at, 4),
+                                _mm256_i32gather_ps(base + v.dy, at, 4),
+                                _mm256_i32gather_ps(base + v.dy + 1, at, 4),
+                                _mm256_i32gather_ps(base + v.dz, at, 4),
+                                _mm256_i32gather_ps(base + v.dz + 1, at, 4),
+                                _mm256_i32gather_ps(base + v.dz + v.dy, at, 4),
+                                _mm256_i32gather_ps(base + v.dz + v.dy + 1, at, 4)};
+      const __m256 value = trilinear8(corner, fx, fy, fz);
       // StepTable::lookup's table position, clamped as StepTable::entry does.
       __m256 x = _mm256_mul_ps(_mm256_sub_ps(value, t_lo), t_scale);
       x = _mm256_min_ps(t_last, _mm256_max_ps(zero, x));
@@ -282,12 +289,7 @@ Rgba BlockCaster::cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int
         alignas(32) float colour[8], specular[8];
         // The lanes to light: those accumulated whose sample has some opacity (alpha as
         // accumulate_leading interpolates it); often none, at the edges of what may contribute.
-        unsigned lanes = 0;
-        for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
-          const int b = __builtin_ctz(todo);
-          const float* p = table_.data() + 4 * static_cast<std::ptrdiff_t>(e[b]);
-          if (p[3] + f[b] * (p[7] - p[3]) > 0.0f) lanes |= 1u << b;
-        }
+        const unsigned lanes = seen_lanes(table_, e, f, m, clear);
         if (lanes != 0) dvr_light8(headlight, nx, ny, nz, fx, fy, fz, lanes, colour, specular);
         j = accumulate_leading(table_, e, f, m, clear, art, &acc, &done, [&](int b, __m128 s) {
           return lit_if_seen(s, stats, [&] { return LightTerms{colour[b], specular[b]}; });
