@@ -21,7 +21,10 @@ deltacast_add_library(render INSTALL
 
 # The eight-lane dvr kernel alone is compiled for AVX2 (and not FMA, which would change the bits);
 # the caster calls it only on processors that have AVX2, so one binary runs everywhere. Elsewhere
-# the file compiles to nothing (DELTACAST_WIDE_LANES, block_caster.h).
+# the file compiles to nothing (DELTACAST_WIDE_LANES, block_caster.h). The object must define no
+# weak code that the linker could take for another object's copy (it would be AVX-encoded): its
+# helpers are internal, and from -O1 up every header inline it calls is inlined, which the test
+# render_avx2_object checks; an -O0 build emits them out of line and fails that test.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND
    CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(dvr_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
