@@ -37,8 +37,8 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
   skipping_ = settings.octree;
   lo_ = octree_->box().lo;
   lo4_ = _mm_setr_epi32(lo_.x, lo_.y, lo_.z, 0);
-  cap_ = glm::max(voxels.grid().dims - 2, glm::ivec3(0));
-  cap4i_ = _mm_setr_epi32(cap_.x, cap_.y, cap_.z, 0);
+  const glm::ivec3 cap = glm::max(voxels.grid().dims - 2, glm::ivec3(0));
+  cap4i_ = _mm_setr_epi32(cap.x, cap.y, cap.z, 0);
   wide_ = wide_available();
   build_skip_tables();
 }

@@ -108,12 +108,7 @@ class BlockCaster {
     const int bz = _mm_cvtsi128_si32(_mm_shuffle_epi32(brick, 0xaa));
     return static_cast<std::size_t>(bx + bricks_x_ * (by + bricks_y_ * bz));
   }
-  std::uint8_t brick_flag(__m128i brick) const {
-    const int bx = _mm_cvtsi128_si32(brick);
-    const int by = _mm_cvtsi128_si32(_mm_shuffle_epi32(brick, 0x55));
-    const int bz = _mm_cvtsi128_si32(_mm_shuffle_epi32(brick, 0xaa));
-    return skip_[static_cast<std::size_t>(bx + bricks_x_ * (by + bricks_y_ * bz))];
-  }
+  std::uint8_t brick_flag(__m128i brick) const { return skip_[brick_index(brick)]; }
   // The same loops as cast_dvr and cast_iso, in vector registers, with the brick's skip flag
   // looked up only when a sample enters another brick. cast_dvr_lanes requires
   // sampler_.quads() and k_lo, k_hi within 32 bits with room for 4 more; cast_iso_lanes
@@ -122,7 +117,7 @@ class BlockCaster {
                       RenderStats& stats) const;
   Rgba cast_iso_lanes(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                       RenderStats& stats) const;
-  // The accumulation of a batch of the lane loops' samples k, k + 1, ... (ray_caster.cpp,
+  // The accumulation of a batch of the lane loops' samples k, k + 1, ... (dvr_lanes.h,
   // accumulate_leading), each lit first when shading.
   int accumulate_batch(const RaySetup& r, std::int64_t k, const std::int32_t* e, const float* f,
                        int m, unsigned clear, float art, __m128* acc, bool* done,
@@ -175,11 +170,11 @@ class BlockCaster {
   std::vector<std::uint8_t> brick_skip_;
   bool wide_ = false;
   std::vector<glm::ivec3> counts_;
-  int bricks_x_ = 0, bricks_y_ = 0;      // level-0 node counts
-  glm::ivec3 lo_{0};                     // the octree's (and the block's) voxel box lo
-  glm::ivec3 cap_{0};                    // the highest cell along each axis, max(dims - 2, 0)
-  __m128i lo4_ = _mm_setzero_si128();    // lo_, lane 3 zero
-  __m128i cap4i_ = _mm_setzero_si128();  // cap_, lane 3 zero
+  int bricks_x_ = 0, bricks_y_ = 0;    // level-0 node counts
+  glm::ivec3 lo_{0};                   // the octree's (and the block's) voxel box lo
+  __m128i lo4_ = _mm_setzero_si128();  // lo_, lane 3 zero
+  // The highest cell along each axis, max(dims - 2, 0), lane 3 zero.
+  __m128i cap4i_ = _mm_setzero_si128();
 };
 
 }  // namespace deltacast::detail
