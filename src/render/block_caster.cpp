@@ -21,13 +21,18 @@ bool setup_ray(const Ray& ray, const GridInfo& grid, float dt, RaySetup* out) {
 
 BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, const Box3i& owned,
                          const RenderSettings& settings)
-    : voxels_(voxels), settings_(settings), sampler_(voxels), octree_(octree) {
+    : voxels_(voxels),
+      settings_(settings),
+      sampler_(voxels),
+      layout_(sampler_.layout()),
+      octree_(octree) {
   box_lo_ = glm::vec3(owned.lo) - 0.5f;
   box_hi_ = glm::vec3(owned.hi) - 0.5f;
   dt_ = step_world(voxels.grid(), settings);
   inv_dt_ = 1.0f / dt_;
   if (settings.mode == RenderMode::Dvr) {
     table_ = StepTable(settings.tf, dt_, opacity_unit_world(voxels.grid(), settings));
+    table_entries_ = table_.data();
     shade_ = settings.shade;
     half_inv_spacing_ = 0.5f * (1.0f / voxels.grid().spacing);
     specular_floor_ = specular_floor(settings.iso.shininess);

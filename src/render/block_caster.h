@@ -57,6 +57,9 @@ class BlockCaster {
   // `octree` may be null when settings.octree and settings.adaptive are both off.
   BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, const Box3i& owned,
               const RenderSettings& settings);
+  // It holds pointers into its own tables.
+  BlockCaster(const BlockCaster&) = delete;
+  BlockCaster& operator=(const BlockCaster&) = delete;
 
   // With `depths` (ContributionMask::depths), only the samples within them (and two more on either
   // side, for rounding) are visited: the others lie in skippable nodes, so the result is the same.
@@ -152,6 +155,11 @@ class BlockCaster {
   const VoxelBlock& voxels_;
   RenderSettings settings_;
   CellSampler sampler_;
+  // sampler_.layout(), table_.data() (dvr) and brick_skip_.data() (with the octree), taken once so
+  // that the AVX2 kernel calls no inline function of another header (render_avx2_object).
+  CellSampler::Layout layout_;
+  const float* table_entries_ = nullptr;
+  const int* brick_flags_ = nullptr;
   glm::vec3 box_lo_{0.0f}, box_hi_{0.0f};  // owned, half-open, index space
   float dt_ = 0.0f;
   float inv_dt_ = 0.0f;  // 1 / dt_, for estimates only

@@ -18,7 +18,7 @@ class Accumulator {
   template <class Light>
   void add_lookup(const StepTable& table, float value, const Light& light) {
     const StepTable::Entry e = table.entry(value);
-    acc_ = over_lanes(acc_, light(table_sample(table, e.i, e.f)));
+    acc_ = over_lanes(acc_, light(table_sample(table.data(), e.i, e.f)));
   }
   float alpha() const { return alpha_of(acc_); }
   Rgba rgba() const {
@@ -72,10 +72,10 @@ int BlockCaster::accumulate_batch(const RaySetup& r, std::int64_t k, const std::
                                   const float* f, int m, unsigned clear, float art, __m128* acc,
                                   bool* done, RenderStats& stats) const {
   if (!shade_) {
-    return accumulate_leading(table_, e, f, m, clear, art, acc, done,
+    return accumulate_leading(table_.data(), e, f, m, clear, art, acc, done,
                               [](int, __m128 s) { return s; });
   }
-  return accumulate_leading(table_, e, f, m, clear, art, acc, done, [&](int b, __m128 s) {
+  return accumulate_leading(table_.data(), e, f, m, clear, art, acc, done, [&](int b, __m128 s) {
     return lit_if_seen(s, stats, [&] { return dvr_light(r, k + b); });
   });
 }

@@ -74,14 +74,14 @@ DELTACAST_AVX2 void gather_pairs(const float* base, __m256i at, __m256* first, _
   *second = lanes_in_order(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1)));
 }
 
-// The leading m lanes but those in `clear` whose step-table sample (entries e[b], e[b] + 1, weight
-// f[b]) has some opacity, alpha interpolated as accumulate_leading does.
-DELTACAST_AVX2 unsigned seen_lanes(const StepTable& table, const std::int32_t* e, const float* f,
+// The leading m lanes but those in `clear` whose step-table sample (entries e[b], e[b] + 1 of
+// StepTable::data(), weight f[b]) has some opacity, alpha interpolated as accumulate_leading does.
+DELTACAST_AVX2 unsigned seen_lanes(const float* entries, const std::int32_t* e, const float* f,
                                    int m, unsigned clear) {
   unsigned lanes = 0;
   for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
     const int b = __builtin_ctz(todo);
-    const float* p = table.data() + 4 * static_cast<std::ptrdiff_t>(e[b]);
+    const float* p = entries + 4 * static_cast<std::ptrdiff_t>(e[b]);
     if (p[3] + f[b] * (p[7] - p[3]) > 0.0f) lanes |= 1u << b;
   }
   return lanes;
@@ -187,7 +187,7 @@ void dvr_light8(const Headlight8& h, __m256i nx, __m256i ny, __m256i nz, __m256 
 // and the flags fetched by gathers. Only used with skipping on (the flags come from brick_skip_).
 Rgba BlockCaster::cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                                   RenderStats& stats) const {
-  const CellSampler::Layout v = sampler_.layout();
+  const CellSampler::Layout& v = layout_;
   const Headlight8 headlight{v,     voxels_.grid().dims, half_inv_spacing_,
                              r.dir, settings_.iso,       specular_floor_};
   const __m256 ox = _mm256_set1_ps(r.origin4[0]), oy = _mm256_set1_ps(r.origin4[1]),
@@ -212,7 +212,7 @@ Rgba BlockCaster::cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int
                t_scale = _mm256_set1_ps(table_.index_scale()),
                t_last = _mm256_set1_ps(table_.index_last());
   const float* base = v.base;
-  const int* flags = reinterpret_cast<const int*>(brick_skip_.data());
+  const int* flags = brick_flags_;
   const __m256i clear_below = _mm256_set1_epi32(table_.clear_below());
   const float art = settings_.art_threshold;
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -289,11 +289,12 @@ Rgba BlockCaster::cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int
         alignas(32) float colour[8], specular[8];
         // The lanes to light: those accumulated whose sample has some opacity (alpha as
         // accumulate_leading interpolates it); often none, at the edges of what may contribute.
-        const unsigned lanes = seen_lanes(table_, e, f, m, clear);
+        const unsigned lanes = seen_lanes(table_entries_, e, f, m, clear);
         if (lanes != 0) dvr_light8(headlight, nx, ny, nz, fx, fy, fz, lanes, colour, specular);
-        j = accumulate_leading(table_, e, f, m, clear, art, &acc, &done, [&](int b, __m128 s) {
-          return lit_if_seen(s, stats, [&] { return LightTerms{colour[b], specular[b]}; });
-        });
+        j = accumulate_leading(
+            table_entries_, e, f, m, clear, art, &acc, &done, [&](int b, __m128 s) {
+              return lit_if_seen(s, stats, [&] { return LightTerms{colour[b], specular[b]}; });
+            });
       } else {
         j = accumulate_batch(r, k, e, f, m, clear, art, &acc, &done, stats);
       }

@@ -40,9 +40,10 @@ inline __m128 lit_if_seen(__m128 s, RenderStats& stats, const Terms& terms) {
   return lit_sample(s, terms());
 }
 
-// StepTable::lookup's sample between entries i and i + 1 with weight f, four channels at once.
-inline __m128 table_sample(const StepTable& table, std::ptrdiff_t i, float f) {
-  const float* p = table.data() + 4 * i;
+// StepTable::lookup's sample between entries i and i + 1 with weight f, four channels at once;
+// `entries` is StepTable::data().
+inline __m128 table_sample(const float* entries, std::ptrdiff_t i, float f) {
+  const float* p = entries + 4 * i;
   const __m128 lo = _mm_loadu_ps(p), hi = _mm_loadu_ps(p + 4);
   return _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f), _mm_sub_ps(hi, lo)));
 }
@@ -56,18 +57,18 @@ inline __m128 over_lanes(__m128 acc, __m128 s) {
 
 // The accumulation of a batch of samples (cast_dvr_lanes and cast_dvr_lanes8): the leading m,
 // in order, but for those marked in `clear`, which add nothing; sample b's table entries are e[b]
-// and e[b] + 1 with weight f[b] (StepTable::lookup). Returns the samples taken: m, or up to the one
-// whose opacity reached `art`, which sets *done. `light(b, s)` returns sample b's s lit (shaded
-// dvr) or s itself.
+// and e[b] + 1 of `entries` (StepTable::data()) with weight f[b] (StepTable::lookup). Returns the
+// samples taken: m, or up to the one whose opacity reached `art`, which sets *done. `light(b, s)`
+// returns sample b's s lit (shaded dvr) or s itself.
 template <class Light>
-inline int accumulate_leading(const StepTable& table, const std::int32_t* e, const float* f, int m,
+inline int accumulate_leading(const float* entries, const std::int32_t* e, const float* f, int m,
                               unsigned clear, float art, __m128* acc, bool* done,
                               const Light& light) {
   __m128 a = *acc;
   int taken = m;
   for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
     const int b = __builtin_ctz(todo);
-    a = over_lanes(a, light(b, table_sample(table, e[b], f[b])));
+    a = over_lanes(a, light(b, table_sample(entries, e[b], f[b])));
     if (alpha_of(a) >= art) {
       *done = true;
       taken = b + 1;

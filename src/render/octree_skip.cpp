@@ -54,6 +54,7 @@ void BlockCaster::set_skip_levels() {
   brick_skip_.assign(skip_.begin(),
                      skip_.begin() + static_cast<std::ptrdiff_t>(skip_level_.size()));
   brick_skip_.resize(brick_skip_.size() + 3, 0);
+  brick_flags_ = reinterpret_cast<const int*>(brick_skip_.data());
 }
 
 // Bottom-up: a node is whole when it may contribute and so does every brick in it.
