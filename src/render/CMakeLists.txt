@@ -23,8 +23,10 @@ deltacast_add_library(render INSTALL
 # the caster calls it only on processors that have AVX2, so one binary runs everywhere. Elsewhere
 # the file compiles to nothing (DELTACAST_WIDE_LANES, block_caster.h). The object must define no
 # weak code that the linker could take for another object's copy (it would be AVX-encoded): its
-# helpers are internal, and from -O1 up every header inline it calls is inlined, which the test
-# render_avx2_object checks; an -O0 build emits them out of line and fails that test.
+# helpers are internal, it reads the caster's tables through pointers taken outside it, and the
+# few header inlines it calls (accessors returning a member) are inlined from -O1 up, GCC and
+# clang, with or without sanitizers; the test render_avx2_object checks the object. An -O0 build
+# emits them out of line and fails that test.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND
    CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(dvr_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
