@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <numeric>
 
+#include "deltacast/block_decomposition.h"
 #include "deltacast/check.h"
 
 namespace deltacast {
@@ -45,6 +46,28 @@ std::vector<int> visibility_rank(const std::vector<int>& order) {
     rank[static_cast<std::size_t>(block)] = static_cast<int>(position);
   }
   return rank;
+}
+
+glm::ivec3 eye_slab(const BlockGrid& blocks, const GridInfo& grid, const glm::vec3& world) {
+  // The same arithmetic as the ray caster's sample positions (continuous index space, voxel
+  // centres at integers, block faces at begin - 0.5), so that an eye on a block face falls in the
+  // block that owns the first samples of its rays.
+  const glm::vec3 u = (world - grid.origin) * (1.0f / grid.spacing) - 0.5f;
+  glm::ivec3 slab(0);
+  for (int a = 0; a < 3; ++a) {
+    const int count = blocks.counts[a];
+    if (u[a] < -0.5f) {
+      slab[a] = -1;
+      continue;
+    }
+    int i = 0;
+    while (i < count &&
+           static_cast<float>(block_begin(blocks.dims[a], count, i + 1)) - 0.5f <= u[a]) {
+      ++i;
+    }
+    slab[a] = i;  // == count past the last slab
+  }
+  return slab;
 }
 
 }  // namespace deltacast

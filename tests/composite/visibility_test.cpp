@@ -138,5 +138,20 @@ TEST(Visibility, BruteForceCatchesAWrongOrder) {
   EXPECT_GT(sweep(reversed, 2).violations, 100);
 }
 
+TEST(Visibility, EyeSlabUsesTheRayCastersBlockFaces) {
+  // 8 voxels along x in two blocks over the unit cube: voxel centres at (i + 0.5) / 8, the face
+  // between the blocks at 0.5 and the volume's faces at 0 and 1.
+  const GridInfo grid = unit_cube_grid(glm::ivec3(8, 4, 4));
+  const BlockGrid blocks = make_block_grid(grid.dims, glm::ivec3(2, 1, 1));
+  const auto slab_x = [&](float x) { return eye_slab(blocks, grid, glm::vec3(x, 0.5f, 0.5f)); };
+  EXPECT_EQ(slab_x(-0.1f), glm::ivec3(-1, 0, 0));
+  EXPECT_EQ(slab_x(0.0f), glm::ivec3(0, 0, 0));
+  EXPECT_EQ(slab_x(0.49f), glm::ivec3(0, 0, 0));
+  EXPECT_EQ(slab_x(0.5f), glm::ivec3(1, 0, 0));  // on the face: the block behind it
+  EXPECT_EQ(slab_x(0.99f), glm::ivec3(1, 0, 0));
+  EXPECT_EQ(slab_x(1.0f), glm::ivec3(2, 0, 0));  // past the last slab
+  EXPECT_EQ(eye_slab(blocks, grid, glm::vec3(0.25f, 1.5f, -2.0f)), glm::ivec3(0, 1, -1));
+}
+
 }  // namespace
 }  // namespace deltacast

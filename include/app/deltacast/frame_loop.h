@@ -33,10 +33,6 @@ inline constexpr int kRoot = 0;
 // centre and an oblique eye from which the whole box fits the view.
 CameraSpec resolve_camera(const Options& options, const GridInfo& grid);
 
-// The block slab index of a world position along each axis (-1 before the first slab, counts
-// after the last), for visibility ordering.
-glm::ivec3 eye_slab(const BlockGrid& blocks, const GridInfo& grid, const glm::vec3& world);
-
 // What one rank holds of the volume.
 struct RankScene {
   GridInfo grid;

@@ -1,7 +1,8 @@
 // Front-to-back order of the blocks of a bx*by*bz block grid (DESIGN.md invariant 4).
 //
-// Pure functions of integers: no MPI, no world coordinates. Blocks are numbered in x,y,z order,
-// b = (i * by + j) * bz + k, as in block_decomposition.h.
+// No MPI. Only eye_slab() sees world coordinates, to find the eye's block; the order itself is a
+// pure function of integers. Blocks are numbered in x,y,z order, b = (i * by + j) * bz + k, as in
+// block_decomposition.h.
 //
 // Why Manhattan distance works: along a ray leaving the eye, each coordinate is monotonic, so the
 // block index along each axis only moves away from the eye's (clamped) block index. Every block
@@ -14,7 +15,16 @@
 
 #include <glm/glm.hpp>
 
+#include "deltacast/block_decomposition.h"
+#include "deltacast/grid.h"
+
 namespace deltacast {
+
+// The block slab index of a world position along each axis (-1 before the first slab, counts
+// after the last): the ray caster's arithmetic (voxel centres at integers, block faces at
+// begin - 0.5), so that an eye on a block face falls in the block that owns its rays' first
+// samples.
+glm::ivec3 eye_slab(const BlockGrid& blocks, const GridInfo& grid, const glm::vec3& world);
 
 // `eye_slab` is, per axis, the index of the block slab containing the eye: -1 when the eye is
 // before the first slab, counts when it is past the last one (any value outside is clamped the same
