@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "deltacast/collective.h"
 #include "deltacast/compositing.h"
 #include "deltacast/exchange.h"
 #include "deltacast/gather.h"
@@ -48,11 +49,6 @@ CameraSpec resolve_camera(const Options& options, const GridInfo& grid) {
 }
 
 namespace {
-
-template <class T>
-std::span<const std::byte> bytes_of(const std::vector<T>& v) {
-  return std::as_bytes(std::span<const T>(v));
-}
 
 Attributes frame_attributes(const Options& o, const CameraSpec& c, int frame, int ranks) {
   const auto vec = [](const glm::vec3& v) {
@@ -160,29 +156,15 @@ RenderSettings fit_render_settings(const Options& options, const ValueRange& dat
 
 namespace {
 
-// Runs `build` on every rank; if any rank threw a UserError, every rank throws AgreedUserError
-// with the message of the lowest such rank, so that all leave together and one line is shown.
-template <class F>
-auto agreed(Communicator& comm, F&& build) {
-  decltype(build()) value{};
-  std::string message;
+// The rank's scene, or a UserError that says which rank ran out of memory building it.
+RankScene build_scene_or_say(const Options& options, int rank, int ranks) {
   try {
-    value = build();
-  } catch (const UserError& e) {
-    message = e.what();
+    return build_scene(options, rank, ranks);
   } catch (const std::bad_alloc&) {
-    message = "out of memory on rank " + std::to_string(comm.rank()) +
-              " while preparing its block: give more ranks, a smaller volume or a smaller --image";
+    throw UserError("out of memory on rank " + std::to_string(rank) +
+                    " while preparing its block: give more ranks, a smaller volume or a smaller "
+                    "--image");
   }
-  const bool ok = message.empty();
-  if (comm.all_agree(ok)) return value;
-  const auto first = static_cast<int>(
-      comm.allreduce(static_cast<std::uint64_t>(ok ? comm.size() : comm.rank()), ReduceOp::Min));
-  std::uint64_t length = comm.rank() == first ? message.size() : 0;
-  length = comm.allreduce(length, ReduceOp::Max);
-  message.resize(length);
-  comm.broadcast(std::as_writable_bytes(std::span<char>(message.data(), message.size())), first);
-  throw AgreedUserError(message);
 }
 
 }  // namespace
@@ -190,7 +172,7 @@ auto agreed(Communicator& comm, F&& build) {
 FramePipeline::FramePipeline(Communicator& comm, const Options& options)
     : comm_(comm),
       options_(options),
-      scene_(agreed(comm, [&] { return build_scene(options, comm.rank(), comm.size()); })),
+      scene_(agreed(comm, [&] { return build_scene_or_say(options, comm.rank(), comm.size()); })),
       start_(resolve_camera(options, scene_.grid)),
       regions_(make_region_grid(start_.width_px, start_.height_px,
                                 region_side_px(options, comm.size()))),
@@ -224,14 +206,11 @@ FramePipeline::FramePipeline(Communicator& comm, const Options& options)
 
 void FramePipeline::hold_for_network(const std::vector<std::vector<std::uint64_t>>& rounds,
                                      double start_wall_s) {
-  const auto n = static_cast<std::size_t>(comm_.size());
-  std::vector<std::size_t> sizes(n, n * sizeof(std::uint64_t));
   double seconds = 0.0;
   for (const std::vector<std::uint64_t>& bytes_to : rounds) {
-    const std::vector<std::byte> rows = comm_.gatherv(bytes_of(bytes_to), sizes, kRoot);
+    const std::vector<std::uint64_t> traffic =
+        gather_to_root(comm_, std::span<const std::uint64_t>(bytes_to), kRoot);
     if (comm_.rank() == kRoot) {
-      std::vector<std::uint64_t> traffic(n * n);
-      std::memcpy(traffic.data(), rows.data(), rows.size());
       seconds += predict_redistribution(mesh_, traffic, comm_.size(), options_.machine).routed_s;
     }
   }
@@ -527,28 +506,16 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
     const Image& frame_image = result.frame;
 
     // Measurements to the root.
-    std::vector<std::size_t> record_sizes(static_cast<std::size_t>(ranks), sizeof rec);
-    std::vector<std::byte> own_record(sizeof rec);
-    std::memcpy(own_record.data(), &rec, sizeof rec);
-    const std::vector<std::byte> all_records = comm.gatherv(own_record, record_sizes, kRoot);
-    const std::vector<std::uint64_t>& row = result.bytes_to;
-    std::vector<std::size_t> row_sizes(static_cast<std::size_t>(ranks),
-                                       row.size() * sizeof(std::uint64_t));
-    const std::vector<std::byte> all_rows = comm.gatherv(bytes_of(row), row_sizes, kRoot);
+    const std::vector<RankFrameRecord> records =
+        gather_to_root(comm, std::span<const RankFrameRecord>(&rec, 1), kRoot);
+    const std::vector<std::uint64_t> traffic =
+        gather_to_root(comm, std::span<const std::uint64_t>(result.bytes_to), kRoot);
     std::vector<std::vector<std::uint64_t>> rounds;
     for (const std::vector<std::uint64_t>& round_row : result.round_bytes_to) {
-      const std::vector<std::byte> matrix = comm.gatherv(bytes_of(round_row), row_sizes, kRoot);
-      rounds.emplace_back(matrix.size() / sizeof(std::uint64_t));
-      // Empty away from the root, where data() may be null, which memcpy must not be given.
-      if (!matrix.empty()) std::memcpy(rounds.back().data(), matrix.data(), matrix.size());
+      rounds.push_back(gather_to_root(comm, std::span<const std::uint64_t>(round_row), kRoot));
     }
 
     if (root) {
-      std::vector<RankFrameRecord> records(static_cast<std::size_t>(ranks));
-      std::memcpy(records.data(), all_records.data(), all_records.size());
-      std::vector<std::uint64_t> traffic(static_cast<std::size_t>(ranks) *
-                                         static_cast<std::size_t>(ranks));
-      std::memcpy(traffic.data(), all_rows.data(), all_rows.size());
       reports.push_back(
           reduce_frame(frame, records, traffic, mesh, options.machine, source, rounds));
       reports.back().node_model = options.node.name;

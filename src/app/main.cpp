@@ -29,6 +29,7 @@
 #endif
 
 #include "deltacast/check.h"
+#include "deltacast/collective.h"
 #include "deltacast/fault_communicator.h"
 #include "deltacast/frame_loop.h"
 #include "deltacast/image_io.h"
@@ -95,65 +96,60 @@ void warn_if_threads_share_a_cpu(deltacast::Communicator& comm, int threads) {
   }
 }
 
+// The checks of the options against the rank count and the clock, and at rank 0 the output
+// paths, whose missing folders are made (and recorded in `created`). Throws UserError.
+void check_before_work(deltacast::Communicator& comm, const deltacast::Options& options,
+                       std::vector<std::filesystem::path>* created_folders) {
+  using namespace deltacast;
+  validate_for_ranks(options, comm.size());
+  if (comm.clock_is_simulated()) validate_for_simulated_clock(options);
+  if (comm.rank() != kRoot) return;
+  check_output_paths(options, comm.size());
+  std::vector<std::filesystem::path>& created = *created_folders;
+  const auto prepare_path = [&](const std::string& path, const char* option) {
+    const std::size_t known = created.size();
+    add_missing_folders(path, &created);
+    for (std::size_t i = known; i < created.size(); ++i) {
+      register_created_folder(created[i].string());
+    }
+    prepare_output_path(path, option);
+  };
+  if (!options.no_output && !options.redistribution_only) {
+    prepare_path(frame_path(options.output, 0, options.frames), "--output");
+    if (!options.png.empty()) prepare_path(frame_path(options.png, 0, options.frames), "--png");
+  }
+  if (!options.report_path.empty()) prepare_path(options.report_path, "--report");
+  if (!options.dump_local_dir.empty()) {
+    prepare_path(dump_local_path(options.dump_local_dir, 0, 0), "--dump-local");
+  }
+}
+
 // Checks every rank can make before any work: the options, the decomposition, the output paths.
 // Returns the parsed options, or an exit code when the run should end here.
 // `created` receives the output folders made here (rank 0), for a run that fails later to remove.
 int prepare(deltacast::Communicator& comm, int argc, char** argv, deltacast::Options* options,
             std::vector<std::filesystem::path>* created_folders) {
   using namespace deltacast;
-  bool ok = true;
-  bool exit_now = false;
-  std::string message;
   std::vector<std::filesystem::path>& created = *created_folders;
+  ParseResult parsed;
   try {
-    ParseResult parsed = parse_options(argc, argv);
-    exit_now = parsed.exit_now;
-    message = parsed.message;
-    *options = std::move(parsed.options);
-    if (!exit_now) {
-      validate_for_ranks(*options, comm.size());
-      if (comm.clock_is_simulated()) validate_for_simulated_clock(*options);
-      if (comm.rank() == kRoot) {
-        check_output_paths(*options, comm.size());
-        const auto prepare_path = [&](const std::string& path, const char* option) {
-          const std::size_t known = created.size();
-          add_missing_folders(path, &created);
-          for (std::size_t i = known; i < created.size(); ++i) {
-            register_created_folder(created[i].string());
-          }
-          prepare_output_path(path, option);
-        };
-        if (!options->no_output && !options->redistribution_only) {
-          prepare_path(frame_path(options->output, 0, options->frames), "--output");
-          if (!options->png.empty()) {
-            prepare_path(frame_path(options->png, 0, options->frames), "--png");
-          }
-        }
-        if (!options->report_path.empty()) prepare_path(options->report_path, "--report");
-        if (!options->dump_local_dir.empty()) {
-          prepare_path(dump_local_path(options->dump_local_dir, 0, 0), "--dump-local");
-        }
-      }
-    }
-  } catch (const UserError& e) {
-    ok = false;
-    message = e.what();
-  }
-  // Parsing is the same on every rank, so rank 0 speaks for all; a rank that alone failed (its
-  // own output check, say) speaks for itself.
-  std::byte root_ok{static_cast<unsigned char>(ok ? 1 : 0)};
-  comm.broadcast(std::span<std::byte>(&root_ok, 1), kRoot);
-  if (!comm.all_agree(ok)) {
+    // Parsing is the same on every rank; the output checks are rank 0's. A rank that failed
+    // alone (its own output check, say) is heard too: the lowest failing rank speaks for all.
+    parsed = agreed(comm, [&] {
+      ParseResult p = parse_options(argc, argv);
+      if (!p.exit_now) check_before_work(comm, p.options, &created);
+      return p;
+    });
+  } catch (const AgreedUserError& e) {
     remove_created_folders(created);
-    if (!ok && (comm.rank() == kRoot || root_ok == std::byte{1})) {
-      print_error(message);
-    }
+    if (comm.rank() == kRoot) print_error(e.what());
     return 2;
   }
-  if (exit_now) {
-    if (comm.rank() == kRoot) std::cout << message << "\n";
+  if (parsed.exit_now) {
+    if (comm.rank() == kRoot) std::cout << parsed.message << "\n";
     return 0;
   }
+  *options = std::move(parsed.options);
   // Every rank's memory against its limits, before any of it is allocated.
   if (const std::string memory = check_memory(comm, *options); !memory.empty()) {
     remove_created_folders(created);

@@ -6,6 +6,7 @@ deltacast_add_library(composite INSTALL
     regions.cpp
     visibility.cpp
     communicator.cpp
+    collective.cpp
     serial_communicator.cpp
     wire_format.cpp
     exchange.cpp

@@ -13,6 +13,7 @@
 #include <glm/glm.hpp>
 
 #include "deltacast/block_decomposition.h"
+#include "deltacast/collective.h"
 #include "deltacast/communicator.h"
 #include "deltacast/frame_stats.h"
 #include "deltacast/grid.h"
@@ -26,8 +27,6 @@
 #include "deltacast/voxel_block.h"
 
 namespace deltacast {
-
-inline constexpr int kRoot = 0;
 
 // The camera of the options with its defaults filled in for this volume: look-at at the box's
 // centre and an oblique eye from which the whole box fits the view.
@@ -46,13 +45,6 @@ struct RankScene {
 // Generates (analytic volumes) or reads (files) only this rank's block and its ghost voxels.
 // Throws UserError for bad data (a NaN, a truncated stream), which only some ranks may meet.
 RankScene build_scene(const Options& options, int rank, int ranks);
-
-// A user error that every rank has agreed on (collectively), with the message to show: main()
-// prints it once, on rank 0, and every rank exits without aborting the job.
-class AgreedUserError : public UserError {
- public:
-  using UserError::UserError;
-};
 
 // The render settings of a run once the data's value range (over all ranks) is known: a file
 // volume without --iso or --tf-range gets an isovalue and a transfer function fitted to it (the
