@@ -27,6 +27,7 @@ deltacast_add_library(app
     peak_memory.cpp
     progress.cpp
     report.cpp
+    scene.cpp
     tf_presets.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/tf_presets_table.cpp
   PUBLIC deltacast::render deltacast::composite deltacast::mesh_map deltacast::volume glm::glm

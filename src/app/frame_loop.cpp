@@ -8,14 +8,12 @@
 #include <functional>
 #include <iostream>
 #include <new>
-#include <sstream>
 #include <thread>
 
 #include "deltacast/collective.h"
 #include "deltacast/compositing.h"
 #include "deltacast/exchange.h"
 #include "deltacast/gather.h"
-#include "deltacast/gaussian_field.h"
 #include "deltacast/image_io.h"
 #include "deltacast/output_paths.h"
 #include "deltacast/peak_memory.h"
@@ -25,28 +23,9 @@
 #include "deltacast/report.h"
 #include "deltacast/swap_composite.h"
 #include "deltacast/visibility.h"
-#include "deltacast/volume_spec.h"
 #include "deltacast/voxel_block.h"
 
 namespace deltacast {
-
-CameraSpec resolve_camera(const Options& options, const GridInfo& grid) {
-  CameraSpec c = options.camera;
-  const Box3f box = grid.world_box();
-  const glm::vec3 centre = 0.5f * (box.lo + box.hi);
-  const float radius = 0.5f * glm::length(box.hi - box.lo);
-  if (!options.look_at_given) c.look_at = centre;
-  if (!options.eye_given) {
-    const glm::vec3 dir = glm::normalize(glm::vec3(0.55f, 0.45f, 1.0f));
-    const float half =
-        c.orthographic ? 0.5f * c.ortho_height : std::sin(0.5f * glm::radians(c.fovy_deg));
-    // The sources of the analytic volumes keep clear of the faces: frame the box a little tighter
-    // than its bounding sphere.
-    const float distance = c.orthographic ? 3.0f * radius : 0.8f * radius / half;
-    c.eye = c.look_at + distance * dir;
-  }
-  return c;
-}
 
 namespace {
 
@@ -101,58 +80,6 @@ void end_compute_phase(Communicator& comm, const PhaseClock& clock, double extra
 }
 
 }  // namespace
-
-RankScene build_scene(const Options& options, int rank, int ranks) {
-  RankScene s;
-  s.grid = options.grid;
-  s.blocks = make_block_grid(s.grid.dims,
-                             options.blocks.value_or(default_block_counts(s.grid.dims, ranks)));
-  s.owned = s.blocks.owned(rank);
-  if (!options.redistribution_only) {
-    const auto source =
-        open_volume(options.volume, options.raw ? &*options.raw : nullptr, options.sources_path);
-    const Box3i stored = s.blocks.stored(rank, ghost_voxels(options.render));
-    s.voxels = VoxelBlock(s.grid, stored, source->read_box(stored));
-    s.values = value_range(s.voxels.values());
-    s.octree = MinMaxOctree(s.voxels);
-  }
-  return s;
-}
-
-RenderSettings fit_render_settings(const Options& options, const ValueRange& data_range) {
-  RenderSettings r = options.render;
-  const bool analytic = names_gaussian_volume(options.volume);
-  if (!options.iso_given && !analytic && !data_range.empty()) {
-    r.iso.value = 0.5f * (data_range.min + data_range.max);
-  }
-  std::optional<glm::vec2> range = options.tf_range;
-  if (!range && !analytic && options.tf_source != TfSource::File && !data_range.empty() &&
-      data_range.max > data_range.min) {
-    range = glm::vec2(data_range.min, data_range.max);
-  }
-  if (range && r.mode == RenderMode::Dvr) {
-    // Only dvr reads the transfer function. Map the control points' own [first, last] onto
-    // [lo, hi], in double so that a range as wide
-    // as the floats gives finite values (which the transfer function then checks).
-    std::vector<TfPoint> points = r.tf.points();
-    const double a = points.front().value, b = points.back().value;
-    const double lo = range->x, hi = range->y;
-    const double scale = b > a ? (hi - lo) / (b - a) : 0.0;
-    for (TfPoint& p : points)
-      p.value = static_cast<float>(lo + (static_cast<double>(p.value) - a) * scale);
-    const auto unit = r.tf.unit_distance;
-    std::ostringstream what;
-    if (options.tf_range) {
-      what << "--tf-range " << range->x << "," << range->y;
-    } else {
-      what << "the value range " << range->x << ".." << range->y << " of --volume "
-           << options.volume << " (onto which the transfer function is stretched; give --tf-range)";
-    }
-    r.tf = TransferFunction(std::move(points), what.str());
-    r.tf.unit_distance = unit;
-  }
-  return r;
-}
 
 namespace {
 
@@ -449,13 +376,6 @@ FrameResult FramePipeline::render(const Camera& camera) {
   rec.peak_rss_bytes = peak_rss_bytes();
   if (!options_.dump_local_dir.empty()) result.local = std::move(local.image);
   return result;
-}
-
-CameraSpec frame_camera(const Options& options, const CameraSpec& start, int frame) {
-  if (options.camera_path) {
-    return camera_path_frame(*options.camera_path, frame, options.frames, start);
-  }
-  return orbit(start, frame, options.orbit_deg);
 }
 
 std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, std::ostream& out) {

@@ -18,9 +18,10 @@
 #include "deltacast/block_decomposition.h"
 #include "deltacast/brick_need.h"
 #include "deltacast/camera.h"
-#include "deltacast/frame_loop.h"
+#include "deltacast/collective.h"
 #include "deltacast/ray_caster.h"
 #include "deltacast/regions.h"
+#include "deltacast/scene.h"
 #include "deltacast/wire_format.h"
 
 namespace deltacast {

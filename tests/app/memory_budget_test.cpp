@@ -8,10 +8,11 @@
 
 #include "deltacast/block_decomposition.h"
 #include "deltacast/camera.h"
-#include "deltacast/frame_loop.h"
+#include "deltacast/collective.h"
 #include "deltacast/memory_budget.h"
 #include "deltacast/options.h"
 #include "deltacast/ray_caster.h"
+#include "deltacast/scene.h"
 #include "deltacast/serial_communicator.h"
 
 namespace deltacast {

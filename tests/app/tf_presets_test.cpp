@@ -9,8 +9,8 @@
 #include <sstream>
 #include <string>
 
-#include "deltacast/frame_loop.h"
 #include "deltacast/options.h"
+#include "deltacast/scene.h"
 
 namespace deltacast {
 namespace {

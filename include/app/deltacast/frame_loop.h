@@ -12,44 +12,18 @@
 
 #include <glm/glm.hpp>
 
-#include "deltacast/block_decomposition.h"
 #include "deltacast/collective.h"
 #include "deltacast/communicator.h"
 #include "deltacast/frame_stats.h"
 #include "deltacast/grid.h"
 #include "deltacast/image_partition.h"
 #include "deltacast/mesh.h"
-#include "deltacast/min_max_octree.h"
 #include "deltacast/options.h"
 #include "deltacast/ray_caster.h"
 #include "deltacast/regions.h"
-#include "deltacast/volume_source.h"
-#include "deltacast/voxel_block.h"
+#include "deltacast/scene.h"
 
 namespace deltacast {
-
-// The camera of the options with its defaults filled in for this volume: look-at at the box's
-// centre and an oblique eye from which the whole box fits the view.
-CameraSpec resolve_camera(const Options& options, const GridInfo& grid);
-
-// What one rank holds of the volume.
-struct RankScene {
-  GridInfo grid;
-  BlockGrid blocks;
-  Box3i owned;
-  VoxelBlock voxels;    // owned plus ghosts; empty in redistribution-only runs
-  MinMaxOctree octree;  // of voxels, built once per run
-  ValueRange values;    // of the voxels this rank read
-};
-
-// Generates (analytic volumes) or reads (files) only this rank's block and its ghost voxels.
-// Throws UserError for bad data (a NaN, a truncated stream), which only some ranks may meet.
-RankScene build_scene(const Options& options, int rank, int ranks);
-
-// The render settings of a run once the data's value range (over all ranks) is known: a file
-// volume without --iso or --tf-range gets an isovalue and a transfer function fitted to it (the
-// built-in function or a preset; a --tf file is used as written).
-RenderSettings fit_render_settings(const Options& options, const ValueRange& data_range);
 
 struct FrameResult {
   Image frame;  // the whole screen at the root, empty elsewhere (and in redistribution-only runs)
@@ -60,9 +34,6 @@ struct FrameResult {
   std::vector<std::vector<std::uint64_t>> round_bytes_to;
   Image local;  // this rank's local image, kept only with --dump-local
 };
-
-// The camera of frame `frame`: from the --camera-path keys, else `start` orbited by --orbit.
-CameraSpec frame_camera(const Options& options, const CameraSpec& start, int frame);
 
 // One rank's share of the pipeline, set up once for a run.
 class FramePipeline {
