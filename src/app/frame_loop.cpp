@@ -293,56 +293,39 @@ std::vector<Fragment> FramePipeline::fetch_and_render_tiles(const Camera& camera
   return fragments;
 }
 
-FrameResult FramePipeline::render(const Camera& camera) {
-  FrameResult result;
-  RankFrameRecord& rec = result.record;
-  comm_.barrier();
-  const PhaseClock frame_clock(comm_);
-  if (image_) {
-    composite_and_gather(camera, fetch_and_render_tiles(camera, result), result);
-    rec.cache_bytes = image_->finish_frame();
-    rec.frame_wall_s = frame_clock.elapsed().wall_s;
-    rec.peak_rss_bytes = peak_rss_bytes();
-    return result;
-  }
-
+LocalImage FramePipeline::render_local(const Camera& camera, RankFrameRecord& rec) {
   // Render (or, for the Sec. 5 test program, only the bounding rectangle).
   LocalImage local;
   local.block = comm_.rank();
   RenderStats render_stats;
-  {
-    const PhaseClock clock(comm_);
-    if (options_.redistribution_only) {
-      local.image = Image(camera.bounding_rect(owned_world_box(scene_.grid, scene_.owned)));
-    } else {
-      local.image = renderer_->render(camera, &render_stats);
-    }
-    rec.local_image_px = static_cast<std::uint64_t>(local.image.rect().area());
-    rec.rays = render_stats.rays;
-    rec.rays_cast = render_stats.rays_cast;
-    rec.samples = render_stats.samples;
-    rec.shadings = render_stats.shadings;
-    rec.interpolated_px = render_stats.interpolated_px;
-    // Direct send packs its fragments with the render (charged there); the swap schemes pack in
-    // their rounds, charged with the merges (swap_and_gather).
-    rec.packed_px = options_.composite.scheme == CompositeScheme::Direct
-                        ? pixels_to_send(local.image.rect(), regions_, owner_, comm_.rank())
-                        : 0;
-    // The render threads' CPU time besides this thread's (--threads > 1). The Sec. 5 test program
-    // times the redistribution alone: its bounding rectangle is not simulated as computation.
-    end_compute_phase(comm_, clock, render_stats.worker_cpu_s, !options_.redistribution_only,
-                      options_.node, Phase::Render, rec);
+  const PhaseClock clock(comm_);
+  if (options_.redistribution_only) {
+    local.image = Image(camera.bounding_rect(owned_world_box(scene_.grid, scene_.owned)));
+  } else {
+    local.image = renderer_->render(camera, &render_stats);
   }
+  rec.local_image_px = static_cast<std::uint64_t>(local.image.rect().area());
+  rec.rays = render_stats.rays;
+  rec.rays_cast = render_stats.rays_cast;
+  rec.samples = render_stats.samples;
+  rec.shadings = render_stats.shadings;
+  rec.interpolated_px = render_stats.interpolated_px;
+  // Direct send packs its fragments with the render (charged there); the swap schemes pack in
+  // their rounds, charged with the merges (swap_and_gather).
+  rec.packed_px = options_.composite.scheme == CompositeScheme::Direct
+                      ? pixels_to_send(local.image.rect(), regions_, owner_, comm_.rank())
+                      : 0;
+  // The render threads' CPU time besides this thread's (--threads > 1). The Sec. 5 test program
+  // times the redistribution alone: its bounding rectangle is not simulated as computation.
+  end_compute_phase(comm_, clock, render_stats.worker_cpu_s, !options_.redistribution_only,
+                    options_.node, Phase::Render, rec);
+  return local;
+}
 
-  if (options_.composite.scheme != CompositeScheme::Direct) {
-    swap_and_gather(camera, local, result);
-    rec.frame_wall_s = frame_clock.elapsed().wall_s;
-    rec.peak_rss_bytes = peak_rss_bytes();
-    if (!options_.dump_local_dir.empty()) result.local = std::move(local.image);
-    return result;
-  }
-
-  // Redistribute. The barrier keeps the slowest renderer out of the exchange's time.
+std::vector<Fragment> FramePipeline::redistribute_direct(const LocalImage& local,
+                                                         FrameResult& result) {
+  RankFrameRecord& rec = result.record;
+  // The barrier keeps the slowest renderer out of the exchange's time.
   comm_.barrier();
   ExchangeStats xs;
   std::vector<Fragment> fragments;
@@ -370,13 +353,78 @@ FrameResult FramePipeline::render(const Camera& camera) {
   rec.bytes_kept_local = xs.bytes_kept_local;
   result.bytes_to = xs.bytes_to;
   result.bytes_to.resize(static_cast<std::size_t>(comm_.size()), 0);
+  return fragments;
+}
 
-  if (!options_.redistribution_only) composite_and_gather(camera, fragments, result);
+FrameResult FramePipeline::render(const Camera& camera) {
+  FrameResult result;
+  RankFrameRecord& rec = result.record;
+  comm_.barrier();
+  const PhaseClock frame_clock(comm_);
+  if (image_) {
+    composite_and_gather(camera, fetch_and_render_tiles(camera, result), result);
+    rec.cache_bytes = image_->finish_frame();
+    rec.frame_wall_s = frame_clock.elapsed().wall_s;
+    rec.peak_rss_bytes = peak_rss_bytes();
+    return result;
+  }
+  LocalImage local = render_local(camera, rec);
+  if (options_.composite.scheme != CompositeScheme::Direct) {
+    swap_and_gather(camera, local, result);
+  } else {
+    const std::vector<Fragment> fragments = redistribute_direct(local, result);
+    if (!options_.redistribution_only) composite_and_gather(camera, fragments, result);
+  }
   rec.frame_wall_s = frame_clock.elapsed().wall_s;
   rec.peak_rss_bytes = peak_rss_bytes();
   if (!options_.dump_local_dir.empty()) result.local = std::move(local.image);
   return result;
 }
+
+namespace {
+
+// --dump-local: this rank's local image of `frame` (none for a rank whose block is off screen);
+// a failure on any rank is agreed on every rank.
+void write_local_image(Communicator& comm, const Options& options, const Camera& camera, int frame,
+                       const Image& local) {
+  (void)agreed(comm, [&] {
+    if (!local.rect().empty()) {
+      write_exr_window(dump_local_path(options.dump_local_dir, frame, comm.rank()), local,
+                       camera.width_px(), camera.height_px(), options.exr_type,
+                       local_attributes(options, camera.spec(), frame, comm.rank(), comm.size()));
+    }
+    return 0;
+  });
+}
+
+// The frame's measurements of every rank gathered to the root and reduced there (collective);
+// empty elsewhere.
+std::optional<FrameReport> report_at_root(Communicator& comm, const Options& options, int frame,
+                                          const FrameResult& result, const MeshShape& mesh,
+                                          RedistributionSource source) {
+  const std::vector<RankFrameRecord> records =
+      gather_to_root(comm, std::span<const RankFrameRecord>(&result.record, 1), kRoot);
+  const std::vector<std::uint64_t> traffic =
+      gather_to_root(comm, std::span<const std::uint64_t>(result.bytes_to), kRoot);
+  std::vector<std::vector<std::uint64_t>> rounds;
+  for (const std::vector<std::uint64_t>& round_row : result.round_bytes_to) {
+    rounds.push_back(gather_to_root(comm, std::span<const std::uint64_t>(round_row), kRoot));
+  }
+  if (comm.rank() != kRoot) return std::nullopt;
+  FrameReport report = reduce_frame(frame, records, traffic, mesh, options.machine, source, rounds);
+  report.node_model = options.node.name;
+  return report;
+}
+
+// The root's EXR of `frame` and, with --png, its preview.
+void write_frame(const Options& options, const Camera& camera, int frame, int ranks,
+                 const Image& image) {
+  write_exr(frame_path(options.output, frame, options.frames), image, options.exr_type,
+            frame_attributes(options, camera.spec(), frame, ranks));
+  if (!options.png.empty()) write_png(frame_path(options.png, frame, options.frames), image);
+}
+
+}  // namespace
 
 std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, std::ostream& out) {
   const int rank = comm.rank();
@@ -412,33 +460,12 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
   for (int frame = 0; frame < options.frames; ++frame) {
     const Camera camera(frame_camera(options, pipeline.start_camera(), frame));
     const FrameResult result = pipeline.render(camera);
-    if (dump) {
-      (void)agreed(comm, [&] {
-        if (!result.local.rect().empty()) {
-          write_exr_window(dump_local_path(options.dump_local_dir, frame, rank), result.local,
-                           camera.width_px(), camera.height_px(), options.exr_type,
-                           local_attributes(options, camera.spec(), frame, rank, ranks));
-        }
-        return 0;
-      });
-    }
-    const RankFrameRecord& rec = result.record;
-    const Image& frame_image = result.frame;
-
-    // Measurements to the root.
-    const std::vector<RankFrameRecord> records =
-        gather_to_root(comm, std::span<const RankFrameRecord>(&rec, 1), kRoot);
-    const std::vector<std::uint64_t> traffic =
-        gather_to_root(comm, std::span<const std::uint64_t>(result.bytes_to), kRoot);
-    std::vector<std::vector<std::uint64_t>> rounds;
-    for (const std::vector<std::uint64_t>& round_row : result.round_bytes_to) {
-      rounds.push_back(gather_to_root(comm, std::span<const std::uint64_t>(round_row), kRoot));
-    }
+    if (dump) write_local_image(comm, options, camera, frame, result.local);
+    const std::optional<FrameReport> report =
+        report_at_root(comm, options, frame, result, mesh, source);
 
     if (root) {
-      reports.push_back(
-          reduce_frame(frame, records, traffic, mesh, options.machine, source, rounds));
-      reports.back().node_model = options.node.name;
+      reports.push_back(*report);
       if (options.algorithm == Algorithm::Image) {
         const glm::dvec3 dims(pipeline.scene().grid.dims);
         image_partition_model(reports.back(), dims.x * dims.y * dims.z * sizeof(float),
@@ -447,11 +474,7 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
       clear_progress();
       if (!options.quiet) print_frame_row(out, reports.back(), frame == 0);
       if (!options.redistribution_only && !options.no_output) {
-        const std::string path = frame_path(options.output, frame, options.frames);
-        write_exr(path, frame_image, options.exr_type,
-                  frame_attributes(options, camera.spec(), frame, ranks));
-        if (!options.png.empty())
-          write_png(frame_path(options.png, frame, options.frames), frame_image);
+        write_frame(options, camera, frame, ranks, result.frame);
       }
       if (progress) {
         out << progress_line(frame + 1, options.frames, wall_seconds() - start_wall_s)

@@ -22,6 +22,7 @@
 #include "deltacast/ray_caster.h"
 #include "deltacast/regions.h"
 #include "deltacast/scene.h"
+#include "deltacast/wire_format.h"
 
 namespace deltacast {
 
@@ -77,6 +78,10 @@ class FramePipeline {
   // Direct compositing of this rank's regions from `fragments` and the gather of the frame.
   void composite_and_gather(const Camera& camera, const std::vector<Fragment>& fragments,
                             FrameResult& result);
+  // The phases of direct send: the render (with the packing it charges) and the redistribution
+  // of the fragments.
+  LocalImage render_local(const Camera& camera, RankFrameRecord& rec);
+  std::vector<Fragment> redistribute_direct(const LocalImage& local, FrameResult& result);
   std::vector<int> visibility_ranks(const Camera& camera) const;
   FragmentEncoding encoding() const {
     return options_.sparse ? FragmentEncoding::Sparse : FragmentEncoding::Dense;
