@@ -17,6 +17,7 @@ deltacast_add_library(app
   SOURCES
     camera_path.cpp
     frame_loop.cpp
+    frame_swap.cpp
     frame_stats.cpp
     image_io.cpp
     image_partition.cpp
