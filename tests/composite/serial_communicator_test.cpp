@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "deltacast/check.h"
+#include "deltacast/collective.h"
 
 namespace deltacast {
 namespace {
@@ -67,6 +68,32 @@ TEST(SerialCommunicator, BytesToSelfAreNotNetworkTraffic) {
   comm.reset_counters();
   EXPECT_EQ(comm.counters().bytes_to_self, 0u);
   EXPECT_EQ(comm.counters().bytes_to, (std::vector<std::uint64_t>{0}));
+}
+
+TEST(Collective, GatherToRootKeepsTheType) {
+  SerialCommunicator comm;
+  struct Record {
+    double seconds;
+    std::uint64_t count;
+  };
+  const Record mine{1.5, 42};
+  const std::vector<Record> all = gather_to_root(comm, std::span<const Record>(&mine, 1), kRoot);
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_EQ(all[0].seconds, 1.5);
+  EXPECT_EQ(all[0].count, 42u);
+  const std::vector<std::uint64_t> row{3, 4};
+  EXPECT_EQ(gather_to_root(comm, std::span<const std::uint64_t>(row), kRoot), row);
+}
+
+TEST(Collective, AgreedPassesValuesAndErrorsOn) {
+  SerialCommunicator comm;
+  EXPECT_EQ(agreed(comm, [] { return 7; }), 7);
+  try {
+    (void)agreed(comm, []() -> int { throw UserError("--x 3 is out of range"); });
+    FAIL() << "no error";
+  } catch (const AgreedUserError& e) {
+    EXPECT_STREQ(e.what(), "--x 3 is out of range");
+  }
 }
 
 }  // namespace
