@@ -81,52 +81,23 @@ void end_compute_phase(Communicator& comm, const PhaseClock& clock, double extra
 
 }  // namespace
 
-namespace {
-
-// The rank's scene, or a UserError that says which rank ran out of memory building it.
-RankScene build_scene_or_say(const Options& options, int rank, int ranks) {
-  try {
-    return build_scene(options, rank, ranks);
-  } catch (const std::bad_alloc&) {
-    throw UserError("out of memory on rank " + std::to_string(rank) +
-                    " while preparing its block: give more ranks, a smaller volume or a smaller "
-                    "--image");
-  }
-}
-
-}  // namespace
-
-FramePipeline::FramePipeline(Communicator& comm, const Options& options)
+FramePipeline::FramePipeline(Communicator& comm, const Options& options, RunSetup setup)
     : comm_(comm),
       options_(options),
-      scene_(agreed(comm, [&] { return build_scene_or_say(options, comm.rank(), comm.size()); })),
-      start_(resolve_camera(options, scene_.grid)),
-      regions_(make_region_grid(start_.width_px, start_.height_px,
+      setup_(std::move(setup)),
+      regions_(make_region_grid(setup_.start.width_px, setup_.start.height_px,
                                 region_side_px(options, comm.size()))),
       owner_(assign_regions(regions_, comm.size(), options.assignment, options.seed)),
       mine_(regions_of(owner_, comm.rank())),
       mesh_(parse_mesh_shape(options.mesh_text, comm.size(), options.topology)) {
   if (!options.redistribution_only) {
-    double range[2] = {scene_.values.empty() ? 1e300 : static_cast<double>(scene_.values.min),
-                       scene_.values.empty() ? 1e300 : -static_cast<double>(scene_.values.max)};
-    comm.allreduce(std::span<double>(range, 2), ReduceOp::Min);
-    if (range[0] <= -range[1]) {
-      data_range_.include(static_cast<float>(range[0]));
-      data_range_.include(static_cast<float>(-range[1]));
-    }
-  }
-  try {
-    render_ = fit_render_settings(options, data_range_);
-  } catch (const UserError& e) {
-    // The data range is the same on every rank after the allreduce, so every rank is here.
-    throw AgreedUserError(e.what());
-  }
-  if (!options.redistribution_only) {
-    renderer_.emplace(scene_.voxels, scene_.octree, scene_.owned, render_);
+    const RankScene& scene = setup_.scene;
+    renderer_.emplace(scene.voxels, scene.octree, scene.owned, setup_.render);
   }
   if (options.algorithm == Algorithm::Image) {
-    image_ = std::make_unique<ImagePartition>(scene_.grid, scene_.blocks, ghost_voxels(render_),
-                                              comm.rank(), scene_.voxels, *renderer_, render_,
+    const RankScene& scene = setup_.scene;
+    image_ = std::make_unique<ImagePartition>(scene.grid, scene.blocks, ghost_voxels(setup_.render),
+                                              comm.rank(), scene.voxels, *renderer_, setup_.render,
                                               regions_, mine_, options.cache_bytes);
   }
 }
@@ -149,10 +120,11 @@ void FramePipeline::hold_for_network(const std::vector<std::vector<std::uint64_t
 }
 
 std::vector<int> FramePipeline::visibility_ranks(const Camera& camera) const {
-  const glm::ivec3 eye_block = clamp_eye_block(
-      eye_slab(scene_.blocks, scene_.grid, camera.ordering_eye(scene_.grid.world_box())),
-      scene_.blocks.counts);
-  return visibility_rank(visibility_order(scene_.blocks.counts, eye_block));
+  const glm::ivec3 eye_block =
+      clamp_eye_block(eye_slab(setup_.scene.blocks, setup_.scene.grid,
+                               camera.ordering_eye(setup_.scene.grid.world_box())),
+                      setup_.scene.blocks.counts);
+  return visibility_rank(visibility_order(setup_.scene.blocks.counts, eye_block));
 }
 
 Image FramePipeline::timed_gather(RankFrameRecord& rec,
@@ -233,7 +205,8 @@ LocalImage FramePipeline::render_local(const Camera& camera, RankFrameRecord& re
   RenderStats render_stats;
   const PhaseClock clock(comm_);
   if (options_.redistribution_only) {
-    local.image = Image(camera.bounding_rect(owned_world_box(scene_.grid, scene_.owned)));
+    local.image =
+        Image(camera.bounding_rect(owned_world_box(setup_.scene.grid, setup_.scene.owned)));
   } else {
     local.image = renderer_->render(camera, &render_stats);
   }
@@ -363,7 +336,7 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
   const int rank = comm.rank();
   const int ranks = comm.size();
   const bool root = rank == kRoot;
-  FramePipeline pipeline(comm, options);
+  FramePipeline pipeline(comm, options, resolve_run(options, comm));
   const MeshShape& mesh = pipeline.mesh();
   const RedistributionSource source = network_source(options, comm);
 

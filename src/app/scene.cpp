@@ -1,9 +1,13 @@
 #include "deltacast/scene.h"
 
 #include <cmath>
+#include <new>
+#include <span>
 #include <sstream>
+#include <string>
 #include <utility>
 
+#include "deltacast/collective.h"
 #include "deltacast/gaussian_field.h"
 #include "deltacast/volume_spec.h"
 
@@ -84,6 +88,48 @@ RenderSettings fit_render_settings(const Options& options, const ValueRange& dat
     r.tf.unit_distance = unit;
   }
   return r;
+}
+
+namespace {
+
+// The rank's scene, or a UserError that says which rank ran out of memory building it.
+RankScene build_scene_or_say(const Options& options, int rank, int ranks) {
+  try {
+    return build_scene(options, rank, ranks);
+  } catch (const std::bad_alloc&) {
+    throw UserError("out of memory on rank " + std::to_string(rank) +
+                    " while preparing its block: give more ranks, a smaller volume or a smaller "
+                    "--image");
+  }
+}
+
+// The value range of every rank's voxels (collective); empty when no rank read any.
+ValueRange all_ranks_range(Communicator& comm, const ValueRange& mine) {
+  double range[2] = {mine.empty() ? 1e300 : static_cast<double>(mine.min),
+                     mine.empty() ? 1e300 : -static_cast<double>(mine.max)};
+  comm.allreduce(std::span<double>(range, 2), ReduceOp::Min);
+  ValueRange all;
+  if (range[0] <= -range[1]) {
+    all.include(static_cast<float>(range[0]));
+    all.include(static_cast<float>(-range[1]));
+  }
+  return all;
+}
+
+}  // namespace
+
+RunSetup resolve_run(const Options& options, Communicator& comm) {
+  RunSetup setup;
+  setup.scene = agreed(comm, [&] { return build_scene_or_say(options, comm.rank(), comm.size()); });
+  setup.start = resolve_camera(options, setup.scene.grid);
+  if (!options.redistribution_only) setup.data_range = all_ranks_range(comm, setup.scene.values);
+  try {
+    setup.render = fit_render_settings(options, setup.data_range);
+  } catch (const UserError& e) {
+    // The data range is the same on every rank after the allreduce, so every rank is here.
+    throw AgreedUserError(e.what());
+  }
+  return setup;
 }
 
 }  // namespace deltacast

@@ -145,7 +145,7 @@ bool run(const std::vector<std::string>& args) {
     o.render.threads = 1;
     o.emulate_network = false;
     SerialCommunicator comm;
-    FramePipeline pipeline(comm, o);
+    FramePipeline pipeline(comm, o, resolve_run(o, comm));
     const Camera camera(frame_camera(o, pipeline.start_camera(), 0));
     const FrameResult frame = pipeline.render(camera);
     DELTACAST_CHECK(all_finite(frame.frame));

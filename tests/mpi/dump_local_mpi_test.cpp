@@ -55,7 +55,7 @@ int check_run(Communicator& comm, const std::string& name, const std::vector<std
   comm.barrier();
 
   // The rectangles the pipeline uses, from the same camera and block.
-  FramePipeline pipeline(comm, options);
+  FramePipeline pipeline(comm, options, resolve_run(options, comm));
   const int frames = options.frames;
   for (int frame = 0; frame < frames; ++frame) {
     const Camera camera(frame_camera(options, pipeline.start_camera(), frame));

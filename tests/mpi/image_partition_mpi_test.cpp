@@ -53,8 +53,8 @@ int run_scene(Communicator& comm, const std::string& name, const std::vector<std
   const Options object_options = options_of(object_args);
   const Options image_options = options_of(image_args);
   validate_for_ranks(image_options, comm.size());
-  FramePipeline object(comm, object_options);
-  FramePipeline image(comm, image_options);
+  FramePipeline object(comm, object_options, resolve_run(object_options, comm));
+  FramePipeline image(comm, image_options, resolve_run(image_options, comm));
 
   const RankScene& scene = image.scene();
   const int ghost = ghost_voxels(image.render_settings());

@@ -41,7 +41,7 @@ int run(Communicator& comm) {
     const Options options =
         options_of({"--volume", "gaussian:32", "--image", "96x96", "--no-output", "--link-mbps",
                     "1", "--emulate-network", "--wire", wire});
-    FramePipeline pipeline(comm, options);
+    FramePipeline pipeline(comm, options, resolve_run(options, comm));
     const FrameResult result = pipeline.render(Camera(pipeline.start_camera()));
     // The row a rank reports adds up to the bytes it says it sent.
     std::uint64_t row_sum = 0;

@@ -317,7 +317,7 @@ int run_scene(Communicator& comm, const Scene& scene) {
   validate_for_ranks(options, comm.size());
   // Keeps each rank's local image in the FrameResult (nothing is written: run_frames writes).
   options.dump_local_dir = "unused";
-  FramePipeline pipeline(comm, options);
+  FramePipeline pipeline(comm, options, resolve_run(options, comm));
   const Camera camera(pipeline.start_camera());
   const FrameResult result = pipeline.render(camera);
   // Bytes reported = bytes of the non-empty fragments, counted here from the rectangles.
@@ -328,7 +328,7 @@ int run_scene(Communicator& comm, const Scene& scene) {
   // and the frame bit for bit the dense one.
   Options sparse_options = options;
   sparse_options.sparse = true;
-  FramePipeline sparse_pipeline(comm, sparse_options);
+  FramePipeline sparse_pipeline(comm, sparse_options, resolve_run(sparse_options, comm));
   const FrameResult sparse = sparse_pipeline.render(camera);
   failures +=
       check_bytes(comm, scene, "sparse", sparse.record.bytes_sent,
@@ -347,7 +347,7 @@ int run_scene(Communicator& comm, const Scene& scene) {
     // The one-rank frame is direct's (radix-k's factors are for the rank count under test).
     Options one_rank = options;
     one_rank.composite = CompositeChoice{};
-    FramePipeline one(serial, one_rank);
+    FramePipeline one(serial, one_rank, resolve_run(one_rank, serial));
     const Image reference = one.render(camera).frame;
     int wx = 0, wy = 0;
     const float diff = max_difference(result.frame, reference, &wx, &wy);

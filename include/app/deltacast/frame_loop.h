@@ -39,14 +39,15 @@ struct FrameResult {
 // One rank's share of the pipeline, set up once for a run.
 class FramePipeline {
  public:
-  FramePipeline(Communicator& comm, const Options& options);
+  // `setup` is resolve_run(options, comm).
+  FramePipeline(Communicator& comm, const Options& options, RunSetup setup);
 
-  const RankScene& scene() const { return scene_; }
-  const CameraSpec& start_camera() const { return start_; }
+  const RankScene& scene() const { return setup_.scene; }
+  const CameraSpec& start_camera() const { return setup_.start; }
   const RegionGrid& regions() const { return regions_; }
   const MeshShape& mesh() const { return mesh_; }
-  const RenderSettings& render_settings() const { return render_; }
-  const ValueRange& data_range() const { return data_range_; }
+  const RenderSettings& render_settings() const { return setup_.render; }
+  const ValueRange& data_range() const { return setup_.data_range; }
 
   // Collective: render, redistribute, composite and gather one frame.
   FrameResult render(const Camera& camera);
@@ -54,11 +55,8 @@ class FramePipeline {
  private:
   Communicator& comm_;
   const Options& options_;
-  RankScene scene_;
-  ValueRange data_range_;
-  RenderSettings render_;
+  RunSetup setup_;
   std::optional<BlockRenderer> renderer_;  // built once, unless --redistribution-only
-  CameraSpec start_;
   RegionGrid regions_;
   std::vector<int> owner_;
   std::vector<int> mine_;

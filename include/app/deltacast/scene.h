@@ -4,6 +4,7 @@
 
 #include "deltacast/block_decomposition.h"
 #include "deltacast/camera.h"
+#include "deltacast/communicator.h"
 #include "deltacast/grid.h"
 #include "deltacast/min_max_octree.h"
 #include "deltacast/options.h"
@@ -38,5 +39,18 @@ RankScene build_scene(const Options& options, int rank, int ranks);
 // volume without --iso or --tf-range gets an isovalue and a transfer function fitted to it (the
 // built-in function or a preset; a --tf file is used as written).
 RenderSettings fit_render_settings(const Options& options, const ValueRange& data_range);
+
+// What every frame of a run starts from, resolved once.
+struct RunSetup {
+  RankScene scene;        // this rank's block, read once
+  ValueRange data_range;  // of every rank's voxels; empty in redistribution-only runs
+  RenderSettings render;  // fit_render_settings of the options and data_range
+  CameraSpec start;       // resolve_camera: the first frame's camera (before orbit or path)
+};
+
+// Collective: every rank builds its scene and the ranks agree on the data's range and the render
+// settings fitted to it. A UserError on any rank (bad data, no memory for the block, a range the
+// transfer function cannot hold) becomes an AgreedUserError on every rank.
+RunSetup resolve_run(const Options& options, Communicator& comm);
 
 }  // namespace deltacast
