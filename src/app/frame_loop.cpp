@@ -34,7 +34,7 @@ Attributes frame_attributes(const Options& o, const CameraSpec& c, int frame, in
     return std::to_string(v.x) + "," + std::to_string(v.y) + "," + std::to_string(v.z);
   };
   return {{"deltacast:volume", o.volume},
-          {"deltacast:mode", o.render.mode == RenderMode::Iso ? "iso" : "dvr"},
+          {"deltacast:mode", std::string(name_of(kRenderModes, o.render.mode))},
           {"deltacast:eye", vec(c.eye)},
           {"deltacast:look_at", vec(c.look_at)},
           {"deltacast:up", vec(c.up)},

@@ -82,20 +82,6 @@ void parse_image_size(const std::string& text, CameraSpec* camera) {
   camera->height_px = h;
 }
 
-// Choices are matched without regard to case (--mode DVR is --mode dvr).
-template <class E>
-E parse_choice(const std::string& text, const std::string& option,
-               const std::vector<std::pair<std::string, E>>& choices) {
-  std::string lower = text;
-  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  std::string accepted;
-  for (const auto& [name, value] : choices) {
-    if (name == lower) return value;
-    accepted += (accepted.empty() ? "" : "|") + name;
-  }
-  throw UserError(option + " " + text + " is not known: give one of " + accepted);
-}
-
 void require(bool ok, const std::string& option, const std::string& value,
              const std::string& accepted) {
   if (!ok) throw UserError(option + " " + value + " is out of range: " + accepted);
@@ -104,14 +90,7 @@ void require(bool ok, const std::string& option, const std::string& value,
 // --algorithm and --cache, and the options image partition has no use for.
 void check_algorithm(const CLI::App& app, const std::string& algorithm, const std::string& cache,
                      Options& o) {
-  if (algorithm == "object") {
-    o.algorithm = Algorithm::Object;
-  } else if (algorithm == "image") {
-    o.algorithm = Algorithm::Image;
-  } else {
-    throw UserError("--algorithm " + quote_input(algorithm) +
-                    " is not known: give object or image");
-  }
+  o.algorithm = parse_enum(kAlgorithms, algorithm, "--algorithm");
   const std::optional<std::uint64_t> bytes = detail::parse_whole<std::uint64_t>(cache);
   if (!bytes || cache.empty() || cache.front() < '0' || cache.front() > '9') {
     throw UserError("--cache " + quote_input(cache) +
@@ -272,8 +251,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
       ->capture_default_str();
   std::string raw_dims, raw_type, raw_endian, raw_spacing, raw_skip, tf_range;
   app.add_option("--dims", raw_dims, "raw files: voxels X,Y,Z");
-  app.add_option("--type", raw_type,
-                 "raw files: uint8 | int8 | uint16 | int16 | uint32 | int32 | float32 | float64");
+  app.add_option("--type", raw_type, "raw files: " + enum_choices(kScalarTypes, " | ", " | "));
   app.add_option("--endian", raw_endian, "raw files: little | big (default little)");
   app.add_option("--spacing", raw_spacing, "raw files: voxel spacing SX,SY,SZ or S (default 1)");
   app.add_option("--header-skip", raw_skip, "raw files: bytes to skip before the data (default 0)");
@@ -402,7 +380,8 @@ ParseResult parse_options(int argc, const char* const* argv) {
   app.add_option("--mesh", o.mesh_text,
                  "virtual mesh: auto (smallest near-square) | RxC | AxBxC (mesh3d)")
       ->capture_default_str();
-  app.add_option("--topology", topology, "mesh | torus | mesh3d")->capture_default_str();
+  app.add_option("--topology", topology, enum_choices(kTopologies, " | ", " | "))
+      ->capture_default_str();
   double link_mbps = o.machine.link_bytes_per_s / 1e6;
   double hop_us = o.machine.hop_latency_s * 1e6;
   double overhead_us = o.machine.message_overhead_s * 1e6;
@@ -441,7 +420,9 @@ ParseResult parse_options(int argc, const char* const* argv) {
       ->capture_default_str();
   app.add_flag("--no-output", o.no_output, "write no EXR (for timing runs)");
   app.add_option("--png", o.png, "also write a PNG preview (sRGB, over black)");
-  app.add_option("--exr-type", exr_type, "EXR pixel type: half | float")->capture_default_str();
+  app.add_option("--exr-type", exr_type,
+                 "EXR pixel type: " + enum_choices(kExrPixelTypes, " | ", " | "))
+      ->capture_default_str();
   app.add_option("--report", o.report_path, "per-frame report file: NAME.json or NAME.csv");
   app.add_option("--dump-local", o.dump_local_dir,
                  "folder for every rank's local image of every frame, as EXRs whose data window "
@@ -558,9 +539,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
     o.tf_range = r;
   }
   const auto on_off = [](const std::string& text, const char* option) {
-    if (text == "on") return true;
-    if (text == "off") return false;
-    throw UserError(std::string(option) + " " + text + " is not known: give on or off");
+    return parse_enum(kOnOff, text, option);
   };
   o.render.octree = on_off(octree, "--octree");
   o.render.adaptive = on_off(adaptive, "--adaptive");
@@ -575,7 +554,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
   }
   require(o.render.threads >= 1 && o.render.threads <= 256, "--threads",
           std::to_string(o.render.threads), "give 1 to 256 threads");
-  o.wire_format = naming_option("--wire", [&] { return parse_wire_pixel_format(wire); });
+  o.wire_format = parse_enum(kWirePixelFormats, wire, "--wire");
   if (!blocks.empty()) o.blocks = parse_ivec3(blocks, "--blocks", ',', "BX,BY,BZ such as 2,2,2");
   parse_image_size(image, &o.camera);
   if (!eye.empty()) {
@@ -599,8 +578,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
   require(o.frames >= 1, "--frames", std::to_string(o.frames), "give at least 1 frame");
   require(std::isfinite(o.orbit_deg), "--orbit", str(o.orbit_deg), "give degrees per frame");
 
-  o.render.mode = parse_choice<RenderMode>(mode, "--mode",
-                                           {{"iso", RenderMode::Iso}, {"dvr", RenderMode::Dvr}});
+  o.render.mode = parse_enum(kRenderModes, mode, "--mode");
   require(std::isfinite(o.render.iso.value), "--iso", str(o.render.iso.value), "give a number");
   const glm::vec3 colour = parse_vec3(surface_colour, "--surface-colour");
   for (int c = 0; c < 3; ++c) {
@@ -684,8 +662,8 @@ ParseResult parse_options(int argc, const char* const* argv) {
     require(o.region_px <= std::max(o.camera.width_px, o.camera.height_px), "--region", region,
             "a region may not be larger than the image (" + image + ")");
   }
-  o.assignment = naming_option("--assign", [&] { return parse_assignment(assign); });
-  o.exchange = naming_option("--exchange", [&] { return parse_exchange_method(exchange); });
+  o.assignment = parse_enum(kAssignments, assign, "--assign");
+  o.exchange = parse_enum(kExchangeMethods, exchange, "--exchange");
   o.composite = naming_option("--composite", [&] { return parse_composite_choice(composite); });
   o.topology = parse_topology(topology);
   check_algorithm(app, algorithm, cache, o);
@@ -747,13 +725,9 @@ ParseResult parse_options(int argc, const char* const* argv) {
     }
   }
 
-  o.network_time = parse_choice<NetworkTime>(network_time, "--network-time",
-                                             {{"auto", NetworkTime::Auto},
-                                              {"measured", NetworkTime::Measured},
-                                              {"routed", NetworkTime::Routed}});
+  o.network_time = parse_enum(kNetworkTimes, network_time, "--network-time");
   o.node = parse_node_option(node);
-  o.exr_type = parse_choice<ExrPixelType>(
-      exr_type, "--exr-type", {{"half", ExrPixelType::Half}, {"float", ExrPixelType::Float}});
+  o.exr_type = parse_enum(kExrPixelTypes, exr_type, "--exr-type");
   if (o.output.empty() && !o.no_output) {
     throw UserError("--output is empty: give an EXR file name, or --no-output");
   }

@@ -27,7 +27,7 @@ std::string fmt(const char* format, double v) {
 
 const char* mode_name(const Options& o) {
   if (o.redistribution_only) return "redistribution only (paper Sec. 5)";
-  return o.render.mode == RenderMode::Iso ? "iso" : "dvr";
+  return name_of(kRenderModes, o.render.mode).data();
 }
 
 const char* network_source_description(RedistributionSource source) {

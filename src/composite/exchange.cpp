@@ -168,19 +168,11 @@ std::vector<std::vector<std::byte>> send_point_to_point(
 }  // namespace
 
 ExchangeMethod parse_exchange_method(std::string_view text) {
-  if (text == "alltoallv") return ExchangeMethod::Alltoallv;
-  if (text == "p2p") return ExchangeMethod::PointToPoint;
-  throw UserError("exchange method '" + std::string(text) + "' is not known: use alltoallv or p2p");
+  return parse_enum(kExchangeMethods, text);
 }
 
 std::string_view to_string(ExchangeMethod method) {
-  switch (method) {
-    case ExchangeMethod::Alltoallv:
-      return "alltoallv";
-    case ExchangeMethod::PointToPoint:
-      return "p2p";
-  }
-  return "unknown";
+  return name_of(kExchangeMethods, method);
 }
 
 std::uint64_t pixels_to_send(const Rect& rect, const RegionGrid& grid,

@@ -137,23 +137,11 @@ std::vector<int> regions_of(const std::vector<int>& owner, int rank) {
 }
 
 Assignment parse_assignment(std::string_view text) {
-  if (text == "interleaved") return Assignment::Interleaved;
-  if (text == "random") return Assignment::Random;
-  if (text == "contiguous") return Assignment::Contiguous;
-  throw UserError("region assignment '" + std::string(text) +
-                  "' is not known: use interleaved, random or contiguous");
+  return parse_enum(kAssignments, text);
 }
 
 std::string_view to_string(Assignment assignment) {
-  switch (assignment) {
-    case Assignment::Interleaved:
-      return "interleaved";
-    case Assignment::Random:
-      return "random";
-    case Assignment::Contiguous:
-      return "contiguous";
-  }
-  return "unknown";
+  return name_of(kAssignments, assignment);
 }
 
 }  // namespace deltacast

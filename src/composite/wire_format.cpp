@@ -84,23 +84,11 @@ bool known_format(std::uint8_t code) {
 }  // namespace
 
 WirePixelFormat parse_wire_pixel_format(std::string_view text) {
-  if (text == "float32") return WirePixelFormat::Float32;
-  if (text == "half") return WirePixelFormat::Half;
-  if (text == "unorm8") return WirePixelFormat::Unorm8;
-  throw UserError("wire pixel format '" + std::string(text) +
-                  "' is not known: use float32, half or unorm8");
+  return parse_enum(kWirePixelFormats, text);
 }
 
 std::string_view to_string(WirePixelFormat format) {
-  switch (format) {
-    case WirePixelFormat::Float32:
-      return "float32";
-    case WirePixelFormat::Half:
-      return "half";
-    case WirePixelFormat::Unorm8:
-      return "unorm8";
-  }
-  return "unknown";
+  return name_of(kWirePixelFormats, format);
 }
 
 std::size_t wire_pixel_bytes(WirePixelFormat format) {

@@ -10,22 +10,11 @@
 namespace deltacast {
 
 std::string_view topology_name(Topology t) {
-  switch (t) {
-    case Topology::Mesh:
-      return "mesh";
-    case Topology::Torus:
-      return "torus";
-    case Topology::Mesh3d:
-      return "mesh3d";
-  }
-  DELTACAST_CHECK(false);
+  return name_of(kTopologies, t);
 }
 
 Topology parse_topology(const std::string& text) {
-  for (Topology t : {Topology::Mesh, Topology::Torus, Topology::Mesh3d}) {
-    if (text == topology_name(t)) return t;
-  }
-  throw UserError("--topology " + text + " is not one of mesh, torus, mesh3d");
+  return parse_enum(kTopologies, text, "--topology");
 }
 
 glm::ivec3 MeshShape::coords(int node_number) const {

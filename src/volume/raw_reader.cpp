@@ -26,8 +26,6 @@ void refuse_non_finite(const std::string& path, const glm::ivec3& voxel, float v
 
 namespace {
 
-constexpr const char* kTypes = "uint8, int8, uint16, int16, uint32, int32, float32 or float64";
-
 std::string dims_text(const glm::ivec3& d) {
   return std::to_string(d.x) + "," + std::to_string(d.y) + "," + std::to_string(d.z);
 }
@@ -51,18 +49,11 @@ glm::ivec3 parse_raw_dims(const std::string& text) {
 }
 
 ScalarType parse_raw_type(const std::string& text) {
-  for (const ScalarType t :
-       {ScalarType::UInt8, ScalarType::Int8, ScalarType::UInt16, ScalarType::Int16,
-        ScalarType::UInt32, ScalarType::Int32, ScalarType::Float32, ScalarType::Float64}) {
-    if (text == scalar_type_name(t)) return t;
-  }
-  throw UserError("--type " + text + ": give " + kTypes);
+  return parse_enum(kScalarTypes, text, "--type");
 }
 
 ByteOrder parse_raw_endian(const std::string& text) {
-  if (text == "little") return ByteOrder::Little;
-  if (text == "big") return ByteOrder::Big;
-  throw UserError("--endian " + text + ": give little or big");
+  return parse_enum(kByteOrders, text, "--endian");
 }
 
 glm::vec3 parse_raw_spacing(const std::string& text) {
@@ -141,7 +132,7 @@ std::unique_ptr<VolumeSource> open_raw_volume(const std::string& path, const Raw
   }
   if (!spec.type) {
     throw UserError("--volume " + path + " is a raw file: give its sample type with --type " +
-                    kTypes);
+                    enum_choices(kScalarTypes));
   }
   if (!glm::all(glm::greaterThan(spec.spacing, glm::vec3(0.0f))) ||
       !std::isfinite(spec.spacing.x) || !std::isfinite(spec.spacing.y) ||

@@ -91,29 +91,11 @@ std::size_t scalar_size_bytes(ScalarType type) {
 }
 
 std::string scalar_type_name(ScalarType type) {
-  switch (type) {
-    case ScalarType::UInt8:
-      return "uint8";
-    case ScalarType::Int8:
-      return "int8";
-    case ScalarType::UInt16:
-      return "uint16";
-    case ScalarType::Int16:
-      return "int16";
-    case ScalarType::UInt32:
-      return "uint32";
-    case ScalarType::Int32:
-      return "int32";
-    case ScalarType::Float32:
-      return "float32";
-    case ScalarType::Float64:
-      return "float64";
-  }
-  DELTACAST_CHECK(false);
+  return std::string(name_of(kScalarTypes, type));
 }
 
 std::string byte_order_name(ByteOrder order) {
-  return order == ByteOrder::Little ? "little" : "big";
+  return std::string(name_of(kByteOrders, order));
 }
 
 ByteOrder native_byte_order() {

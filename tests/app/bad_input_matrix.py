@@ -142,7 +142,7 @@ BAD_CASES = FILE_CASES + OPTION_CASES + [
     Case("volume_unknown", replace={"--volume": "cube"}, expect=["--volume cube"]),
     Case("more_ranks_than_voxels", replace={"--volume": "gaussian:1x1x2"},
          expect=["2 voxels", "gaussian:1x1x2"], min_ranks=3),
-    Case("mode_unknown", ["--mode", "foo"], expect=["--mode foo"]),
+    Case("mode_unknown", ["--mode", "foo"], expect=["--mode 'foo'"]),
     Case("art_2", ["--art", "2"], expect=["--art 2"]),
     Case("fovy_0", ["--fovy", "0"], expect=["--fovy 0"]),
     Case("eye_is_look_at", ["--eye", "0.5,0.5,0.5", "--look-at", "0.5,0.5,0.5"],

@@ -536,7 +536,7 @@ TEST(ParseOptionsErrors, Rendering) {
   expect_mentions(error_of({"--shininess", "0.5"}), {"--shininess", "0.5"});
   expect_mentions(error_of({"--opacity-unit", "0"}), {"--opacity-unit", "0"});
   EXPECT_EQ(error_of({"--mode", "dvr", "--shade", "yes"}),
-            "--shade yes is not known: give on or off");
+            "--shade 'yes' is not known: use on or off");
 }
 
 TEST(ParseOptionsErrors, Files) {
@@ -680,7 +680,9 @@ TEST(ParseOptionsErrors, MisspelledOptionNamesTheClosestOne) {
 TEST(ParseOptions, ChoicesIgnoreCase) {
   EXPECT_EQ(parse_ok({"--mode", "DVR"}).render.mode, RenderMode::Dvr);
   EXPECT_EQ(parse_ok({"--mode", "Iso"}).render.mode, RenderMode::Iso);
-  expect_mentions(error_of({"--mode", "MIP"}), {"--mode MIP", "iso|dvr"});
+  expect_mentions(error_of({"--mode", "MIP"}), {"--mode 'MIP'", "iso or dvr"});
+  EXPECT_EQ(parse_ok({"--wire", "Half", "--topology", "TORUS", "--exr-type", "Float"}).wire_format,
+            WirePixelFormat::Half);
 }
 
 TEST(ParseOptions, OptionsTheModeIgnoresGetOneWarning) {

@@ -191,15 +191,16 @@ TEST(RegionsOverlapping, MatchesBruteForce) {
 }
 
 TEST(ParseAssignment, AcceptsTheThreeNamesOnly) {
+  EXPECT_EQ(parse_assignment("Random"), Assignment::Random);  // without regard to case
   for (Assignment a : {Assignment::Interleaved, Assignment::Random, Assignment::Contiguous}) {
     EXPECT_EQ(parse_assignment(to_string(a)), a);
   }
   try {
-    parse_assignment("Random");
-    FAIL() << "accepted 'Random'";
+    parse_assignment("Randomly");
+    FAIL() << "accepted 'Randomly'";
   } catch (const UserError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("'Random'"), std::string::npos) << what;
+    EXPECT_NE(what.find("'Randomly'"), std::string::npos) << what;
     EXPECT_NE(what.find("interleaved"), std::string::npos) << what;
     EXPECT_EQ(what.find('\n'), std::string::npos) << what;
   }

@@ -59,7 +59,8 @@ TEST(WirePixelFormat, ParseAndName) {
   EXPECT_EQ(wire_pixel_bytes(WirePixelFormat::Half), 8u);
   EXPECT_EQ(wire_pixel_bytes(WirePixelFormat::Unorm8), 4u);
   EXPECT_EQ(wire_pixel_bytes(WirePixelFormat::Float32), kFragmentPixelBytes);
-  for (const char* bad : {"", "float", "Half", "unorm16", "float32 "}) {
+  EXPECT_EQ(parse_wire_pixel_format("Half"), WirePixelFormat::Half);  // without regard to case
+  for (const char* bad : {"", "float", "unorm16", "float32 "}) {
     try {
       parse_wire_pixel_format(bad);
       ADD_FAILURE() << "accepted '" << bad << "'";

@@ -133,7 +133,8 @@ TEST(ParseTopology, NamesRoundTrip) {
     EXPECT_EQ(parse_topology(std::string(topology_name(t))), t);
   }
   EXPECT_THROW((void)parse_topology("hypercube"), UserError);
-  EXPECT_THROW((void)parse_topology("Mesh"), UserError);
+  EXPECT_EQ(parse_topology("Mesh"), Topology::Mesh);  // without regard to case
+  EXPECT_THROW((void)parse_topology("mesh2d"), UserError);
 }
 
 }  // namespace

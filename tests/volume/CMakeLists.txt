@@ -5,6 +5,7 @@ deltacast_add_unit_test(NAME volume_tests
           gaussian_field_test.cpp
           volume_spec_test.cpp
           text_fields_test.cpp
+          enum_names_test.cpp
   LIBS deltacast::volume)
 
 # the volume file readers (each test writes its own small files into a temporary directory)

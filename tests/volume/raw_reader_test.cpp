@@ -192,7 +192,8 @@ TEST(RawReader, ParseHelpersRefuseWithTheOptionNamed) {
   for (const char* bad : {"0,4,4", "4,4", "4,4,4,4", "a,4,4", "-1,4,4", "4,4,65537", "", "4,,4"}) {
     EXPECT_NE(user_error_of([&] { parse_raw_dims(bad); }).find("--dims"), std::string::npos) << bad;
   }
-  for (const char* bad : {"float", "uint64", "int64", "", "UINT8"}) {
+  EXPECT_EQ(parse_raw_type("UINT8"), ScalarType::UInt8);  // without regard to case
+  for (const char* bad : {"float", "uint64", "int64", ""}) {
     const std::string e = user_error_of([&] { parse_raw_type(bad); });
     EXPECT_NE(e.find("--type"), std::string::npos);
     EXPECT_NE(e.find("float64"), std::string::npos);

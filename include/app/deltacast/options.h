@@ -14,6 +14,7 @@
 
 #include "deltacast/camera.h"
 #include "deltacast/camera_path.h"
+#include "deltacast/enum_names.h"
 #include "deltacast/exchange.h"
 #include "deltacast/mesh.h"
 #include "deltacast/network_model.h"
@@ -26,13 +27,23 @@
 namespace deltacast {
 
 enum class ExrPixelType { Half, Float };
+inline constexpr EnumTable<ExrPixelType, 2> kExrPixelTypes{
+    "EXR pixel type", {{{ExrPixelType::Half, "half"}, {ExrPixelType::Float, "float"}}}};
 enum class ReportFormat { Json, Csv };
 // Which clock prices the network phases of the emulated frame time.
 enum class NetworkTime { Auto, Measured, Routed };
+inline constexpr EnumTable<NetworkTime, 3> kNetworkTimes{"network time",
+                                                         {{{NetworkTime::Auto, "auto"},
+                                                           {NetworkTime::Measured, "measured"},
+                                                           {NetworkTime::Routed, "routed"}}}};
+// The on | off options (--octree, --adaptive, --shade, --sparse).
+inline constexpr EnumTable<bool, 2> kOnOff{"switch", {{{true, "on"}, {false, "off"}}}};
 // The paper's two classes of parallel algorithm (Sec. 4): object partition (each rank renders
 // its block, pixels are redistributed and composited) or image partition (each rank renders whole
 // rays for its screen tiles, bricks of the volume are redistributed; image_partition.h).
 enum class Algorithm { Object, Image };
+inline constexpr EnumTable<Algorithm, 2> kAlgorithms{
+    "algorithm", {{{Algorithm::Object, "object"}, {Algorithm::Image, "image"}}}};
 
 // Where the transfer function comes from: the built-in one, a preset (--tf NAME) or a file.
 enum class TfSource { BuiltIn, Preset, File };

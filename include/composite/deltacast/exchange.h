@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "deltacast/communicator.h"
+#include "deltacast/enum_names.h"
 #include "deltacast/image.h"
 #include "deltacast/regions.h"
 #include "deltacast/wire_format.h"
@@ -16,6 +17,10 @@ enum class ExchangeMethod {
   Alltoallv,     // one MPI_Alltoallv carrying every rank's fragments for every owner
   PointToPoint,  // one non-blocking message per (sender, owner) pair that shares a fragment
 };
+
+inline constexpr EnumTable<ExchangeMethod, 2> kExchangeMethods{
+    "exchange method",
+    {{{ExchangeMethod::Alltoallv, "alltoallv"}, {ExchangeMethod::PointToPoint, "p2p"}}}};
 
 // Pixels of `rect` (a rank's local image) in regions other ranks own: what redistribute() packs
 // for the wire (ExchangeStats::pixels_sent). Pure, so a rank knows it before the exchange.

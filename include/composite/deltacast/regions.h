@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "deltacast/enum_names.h"
 #include "deltacast/image.h"
 
 namespace deltacast {
@@ -50,6 +51,11 @@ enum class Assignment {
   // Consecutive runs of regions in row-major order: rank k gets [k*count/ranks, (k+1)*count/ranks).
   Contiguous,
 };
+
+inline constexpr EnumTable<Assignment, 3> kAssignments{"region assignment",
+                                                       {{{Assignment::Interleaved, "interleaved"},
+                                                         {Assignment::Random, "random"},
+                                                         {Assignment::Contiguous, "contiguous"}}}};
 
 // Owner rank of every region (size grid.count()). ranks >= 1; `seed` only matters for Random.
 // Every rank gets floor(count/ranks) or ceil(count/ranks) regions for each assignment.

@@ -45,6 +45,7 @@
 #include <string_view>
 #include <vector>
 
+#include "deltacast/enum_names.h"
 #include "deltacast/image.h"
 
 namespace deltacast {
@@ -55,6 +56,11 @@ namespace deltacast {
 // The Touchstone Delta renderer of the paper sent far fewer than 16 bytes per pixel, which is why
 // the smaller formats exist: the traffic model prices the bytes of the chosen format.
 enum class WirePixelFormat : std::uint8_t { Float32 = 0, Half = 1, Unorm8 = 2 };
+inline constexpr EnumTable<WirePixelFormat, 3> kWirePixelFormats{
+    "wire pixel format",
+    {{{WirePixelFormat::Float32, "float32"},
+      {WirePixelFormat::Half, "half"},
+      {WirePixelFormat::Unorm8, "unorm8"}}}};
 
 // "float32" | "half" | "unorm8"; anything else throws UserError naming the value.
 WirePixelFormat parse_wire_pixel_format(std::string_view text);

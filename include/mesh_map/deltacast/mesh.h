@@ -14,6 +14,8 @@
 
 #include <glm/glm.hpp>
 
+#include "deltacast/enum_names.h"
+
 namespace deltacast {
 
 enum class Topology {
@@ -22,9 +24,14 @@ enum class Topology {
   Mesh3d,  // 3D mesh, no wrap-around links
 };
 
+inline constexpr EnumTable<Topology, 3> kTopologies{
+    "topology",
+    {{{Topology::Mesh, "mesh"}, {Topology::Torus, "torus"}, {Topology::Mesh3d, "mesh3d"}}}};
+
 // "mesh", "torus", "mesh3d": the spelling used by --topology and in reports.
 std::string_view topology_name(Topology t);
-// Inverse of topology_name; throws UserError naming the bad value and the accepted ones.
+// Inverse of topology_name (without regard to case); throws UserError naming --topology, the bad
+// value and the accepted ones.
 Topology parse_topology(const std::string& text);
 
 // Largest node count a shape may have: keeps node * 6 link indices and n*n traffic matrices in

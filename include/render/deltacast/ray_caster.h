@@ -45,6 +45,7 @@
 #include <glm/glm.hpp>
 
 #include "deltacast/camera.h"
+#include "deltacast/enum_names.h"
 #include "deltacast/grid.h"
 #include "deltacast/image.h"
 #include "deltacast/min_max_octree.h"
@@ -54,6 +55,8 @@
 namespace deltacast {
 
 enum class RenderMode { Dvr, Iso };
+inline constexpr EnumTable<RenderMode, 2> kRenderModes{
+    "render mode", {{{RenderMode::Iso, "iso"}, {RenderMode::Dvr, "dvr"}}}};
 
 struct IsoSettings {
   float value = 0.5f;

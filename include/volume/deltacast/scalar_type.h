@@ -10,11 +10,26 @@
 #include <span>
 #include <string>
 
+#include "deltacast/enum_names.h"
+
 namespace deltacast {
 
 enum class ScalarType { UInt8, Int8, UInt16, Int16, UInt32, Int32, Float32, Float64 };
 
 enum class ByteOrder { Little, Big };
+
+// The raw options' spellings (--type, --endian).
+inline constexpr EnumTable<ScalarType, 8> kScalarTypes{"sample type",
+                                                       {{{ScalarType::UInt8, "uint8"},
+                                                         {ScalarType::Int8, "int8"},
+                                                         {ScalarType::UInt16, "uint16"},
+                                                         {ScalarType::Int16, "int16"},
+                                                         {ScalarType::UInt32, "uint32"},
+                                                         {ScalarType::Int32, "int32"},
+                                                         {ScalarType::Float32, "float32"},
+                                                         {ScalarType::Float64, "float64"}}}};
+inline constexpr EnumTable<ByteOrder, 2> kByteOrders{
+    "byte order", {{{ByteOrder::Little, "little"}, {ByteOrder::Big, "big"}}}};
 
 std::size_t scalar_size_bytes(ScalarType type);
 
