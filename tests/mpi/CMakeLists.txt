@@ -1,4 +1,12 @@
 # Whole-pipeline tests under mpirun; each reduces every rank's verdict.
+
+# The GoogleTest main of the MPI tests: each test's verdict collected from every rank.
+add_library(deltacast_mpi_test_main STATIC mpi_test_main.cpp)
+target_link_libraries(deltacast_mpi_test_main
+  PUBLIC deltacast::composite GTest::gtest PRIVATE deltacast::mpi_communicator MPI::MPI_CXX)
+target_include_directories(deltacast_mpi_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+deltacast_target_defaults(deltacast_mpi_test_main)
+
 add_executable(partition_mpi_test partition_mpi_test.cpp)
 target_link_libraries(partition_mpi_test
   PRIVATE deltacast::app deltacast::mpi_communicator MPI::MPI_CXX)
@@ -7,8 +15,7 @@ deltacast_add_mpi_test(NAME partition_invariance COMMAND $<TARGET_FILE:partition
                        TIMEOUT 300)
 
 add_executable(network_mpi_test network_mpi_test.cpp)
-target_link_libraries(network_mpi_test
-  PRIVATE deltacast::app deltacast::mpi_communicator MPI::MPI_CXX)
+target_link_libraries(network_mpi_test PRIVATE deltacast::app deltacast_mpi_test_main)
 deltacast_target_defaults(network_mpi_test)
 deltacast_add_mpi_test(NAME virtual_network COMMAND $<TARGET_FILE:network_mpi_test> RANKS 2 4 7)
 
