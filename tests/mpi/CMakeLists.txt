@@ -22,8 +22,7 @@ deltacast_add_mpi_test(NAME virtual_network COMMAND $<TARGET_FILE:network_mpi_te
 # --dump-local: data windows are the ranks' rectangles; the local images composited in visibility
 # order give the frame.
 add_executable(dump_local_mpi_test dump_local_mpi_test.cpp)
-target_link_libraries(dump_local_mpi_test
-  PRIVATE deltacast::app deltacast::mpi_communicator MPI::MPI_CXX)
+target_link_libraries(dump_local_mpi_test PRIVATE deltacast::app deltacast_mpi_test_main)
 target_compile_definitions(dump_local_mpi_test PRIVATE DELTACAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 deltacast_target_defaults(dump_local_mpi_test)
 deltacast_add_mpi_test(NAME dump_local COMMAND $<TARGET_FILE:dump_local_mpi_test> TIMEOUT 300)

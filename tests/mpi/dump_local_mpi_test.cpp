@@ -1,8 +1,6 @@
 // --dump-local under mpirun: every rank's local image file has the rank's bounding rectangle as
 // its data window inside the full display window, reads back as what the rank rendered, and the
-// local images composited front to back in block visibility order give the frame. Verdicts are
-// reduced over ranks.
-#include <mpi.h>
+// local images composited front to back in block visibility order give the frame.
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,16 +11,19 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "deltacast/camera.h"
+#include "deltacast/collective.h"
 #include "deltacast/frame_loop.h"
 #include "deltacast/image_io.h"
-#include "deltacast/mpi_communicator.h"
 #include "deltacast/options.h"
 #include "deltacast/visibility.h"
+#include "mpi_test_main.h"
 
+namespace deltacast {
 namespace {
 
-using namespace deltacast;
 namespace fs = std::filesystem;
 
 Options options_of(const std::vector<std::string>& args) {
@@ -38,14 +39,63 @@ std::string attribute(const Attributes& attributes, const std::string& key) {
   return {};
 }
 
-// Checks one run; returns this rank's failures.
-int check_run(Communicator& comm, const std::string& name, const std::vector<std::string>& args,
-              const std::string& dir) {
-  int failures = 0;
+struct DumpRun {
+  const char* name;
+  std::vector<std::string> args;
+};
+
+std::vector<std::string> with(std::vector<std::string> extra) {
+  std::vector<std::string> a{"--volume", "gaussian:32", "--image", "64x56",
+                             "--region", "8",           "--art",   "1"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+const std::vector<DumpRun>& runs() {
+  static const std::vector<DumpRun> all{
+      {"iso_default_view", with({})},
+      {"dvr_two_orbit_frames", with({"--mode", "dvr", "--frames", "2", "--orbit", "40"})},
+      {"iso_zoom_to_block_path",
+       with({"--camera-path", DELTACAST_SOURCE_DIR "/data/paths/zoom_to_block.path", "--frames",
+             "3"})},
+  };
+  return all;
+}
+
+class DumpLocal : public ::testing::TestWithParam<std::size_t> {
+ protected:
+  // The folder is named for rank 0's process too, so that two runs of the suite on one machine
+  // (several checkouts) do not remove each other's images.
+  static void SetUpTestSuite() {
+    Communicator& comm = mpi_test::world();
+    int root_pid = comm.rank() == kRoot ? static_cast<int>(getpid()) : 0;
+    comm.broadcast(std::as_writable_bytes(std::span<int>(&root_pid, 1)), kRoot);
+    dir_ = (fs::temp_directory_path() / ("deltacast_dump_local_mpi." + std::to_string(comm.size()) +
+                                         "." + std::to_string(root_pid)))
+               .string();
+    if (comm.rank() == kRoot) {
+      fs::remove_all(dir_);
+      fs::create_directories(dir_);
+    }
+    comm.barrier();
+  }
+  static void TearDownTestSuite() {
+    mpi_test::world().barrier();
+    if (mpi_test::world().rank() == kRoot) fs::remove_all(dir_);
+  }
+  static std::string dir_;
+};
+
+std::string DumpLocal::dir_;
+
+TEST_P(DumpLocal, LocalImagesAreTheRanksRectanglesAndComposeTheFrame) {
+  Communicator& comm = mpi_test::world();
+  const DumpRun& run = runs()[GetParam()];
+  const std::string dir = dir_ + "/" + std::to_string(GetParam());
   const int rank = comm.rank();
   const bool root = rank == kRoot;
   const std::string frame_file = dir + "/frame.exr";
-  std::vector<std::string> all = args;
+  std::vector<std::string> all = run.args;
   all.insert(all.end(), {"--dump-local", dir + "/local", "--output", frame_file, "--exr-type",
                          "float", "--quiet"});
   const Options options = options_of(all);
@@ -62,21 +112,15 @@ int check_run(Communicator& comm, const std::string& name, const std::vector<std
     const Rect rect =
         camera.bounding_rect(owned_world_box(pipeline.scene().grid, pipeline.scene().owned));
     const std::string mine = dump_local_path(options.dump_local_dir, frame, rank);
-    if (rect.empty() != !fs::exists(mine)) {
-      std::fprintf(stderr, "[%s] rank %d frame %d: rect empty %d but file exists %d\n",
-                   name.c_str(), rank, frame, rect.empty() ? 1 : 0, fs::exists(mine) ? 1 : 0);
-      ++failures;
-    }
+    EXPECT_EQ(rect.empty(), !fs::exists(mine)) << "frame " << frame << ": " << mine;
     if (!rect.empty() && fs::exists(mine)) {
       Attributes attributes;
       const Image local = read_exr(mine, &attributes);
-      if (!(local.rect() == rect) ||
-          attribute(attributes, "deltacast:rank") != std::to_string(rank)) {
-        std::fprintf(stderr, "[%s] rank %d frame %d: data window %d,%d-%d,%d, want %d,%d-%d,%d\n",
-                     name.c_str(), rank, frame, local.rect().x0, local.rect().y0, local.rect().x1,
-                     local.rect().y1, rect.x0, rect.y0, rect.x1, rect.y1);
-        ++failures;
-      }
+      EXPECT_TRUE(local.rect() == rect)
+          << "frame " << frame << ": data window " << local.rect().x0 << "," << local.rect().y0
+          << "-" << local.rect().x1 << "," << local.rect().y1 << ", want " << rect.x0 << ","
+          << rect.y0 << "-" << rect.x1 << "," << rect.y1;
+      EXPECT_EQ(attribute(attributes, "deltacast:rank"), std::to_string(rank));
     }
   }
   comm.barrier();
@@ -109,73 +153,17 @@ int check_run(Communicator& comm, const std::string& name, const std::vector<std
           alpha = std::max(alpha, q.a);
         }
       }
-      const bool ok = worst <= 1e-5f && alpha > 0.2f;
-      std::printf(
-          "[%s] %d ranks, frame %d: local images over the frame differ by %.3g, max "
-          "alpha %.3f: %s\n",
-          name.c_str(), comm.size(), frame, static_cast<double>(worst), static_cast<double>(alpha),
-          ok ? "ok" : "FAILED");
-      if (!ok) ++failures;
+      EXPECT_LE(worst, 1e-5f) << run.name << " frame " << frame
+                              << ": the local images over each other differ from the frame";
+      EXPECT_GT(alpha, 0.2f) << run.name << " frame " << frame << ": the frame is empty";
     }
   }
-  return failures;
 }
+
+INSTANTIATE_TEST_SUITE_P(Runs, DumpLocal, ::testing::Range<std::size_t>(0, 3),
+                         [](const ::testing::TestParamInfo<std::size_t>& param) {
+                           return std::string(runs()[param.param].name);
+                         });
 
 }  // namespace
-
-int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  int failures = 0;
-  {
-    auto comm = make_mpi_communicator();
-    // The folder is named for rank 0's process too, so that two runs of the suite on one machine
-    // (several checkouts) do not remove each other's images.
-    int root_pid = comm->rank() == kRoot ? static_cast<int>(getpid()) : 0;
-    MPI_Bcast(&root_pid, 1, MPI_INT, kRoot, MPI_COMM_WORLD);
-    const std::string dir =
-        (fs::temp_directory_path() / ("deltacast_dump_local_mpi." + std::to_string(comm->size()) +
-                                      "." + std::to_string(root_pid)))
-            .string();
-    if (comm->rank() == kRoot) {
-      fs::remove_all(dir);
-      fs::create_directories(dir);
-    }
-    comm->barrier();
-    const std::vector<std::string> base{"--volume", "gaussian:32", "--image", "64x56",
-                                        "--region", "8",           "--art",   "1"};
-    const auto with = [&](std::vector<std::string> extra) {
-      std::vector<std::string> a = base;
-      a.insert(a.end(), extra.begin(), extra.end());
-      return a;
-    };
-    struct Run {
-      std::string name;
-      std::vector<std::string> args;
-    };
-    const std::vector<Run> runs{
-        {"iso, default view", with({})},
-        {"dvr, two orbit frames", with({"--mode", "dvr", "--frames", "2", "--orbit", "40"})},
-        {"iso, zoom_to_block path",
-         with({"--camera-path", DELTACAST_SOURCE_DIR "/data/paths/zoom_to_block.path", "--frames",
-               "3"})},
-    };
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const std::string run_dir = dir + "/" + std::to_string(i);
-      try {
-        failures += check_run(*comm, runs[i].name, runs[i].args, run_dir);
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "[%s] rank %d: %s\n", runs[i].name.c_str(), comm->rank(), e.what());
-        ++failures;
-      }
-    }
-    failures =
-        static_cast<int>(comm->allreduce(static_cast<std::uint64_t>(failures), ReduceOp::Sum));
-    comm->barrier();
-    if (comm->rank() == kRoot) {
-      fs::remove_all(dir);
-      std::printf("%s: %d failure(s) over all ranks\n", failures ? "FAILED" : "passed", failures);
-    }
-  }
-  MPI_Finalize();
-  return failures == 0 ? 0 : 1;
-}
+}  // namespace deltacast
