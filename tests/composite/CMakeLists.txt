@@ -12,7 +12,7 @@ deltacast_add_unit_test(NAME composite_test
   LIBS deltacast::composite)
 
 add_executable(exchange_mpi_test exchange_mpi_test.cpp)
-target_link_libraries(exchange_mpi_test PRIVATE deltacast::mpi_communicator MPI::MPI_CXX)
+target_link_libraries(exchange_mpi_test PRIVATE deltacast_mpi_test_main)
 deltacast_target_defaults(exchange_mpi_test)
 deltacast_add_mpi_test(NAME exchange_mpi_test COMMAND $<TARGET_FILE:exchange_mpi_test>
                        TIMEOUT 300)

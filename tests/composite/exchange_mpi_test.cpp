@@ -1,8 +1,6 @@
 // Redistribution, compositing and gather on every rank count ctest runs, against a naive serial
-// compositor; plus the MPI communicator's collectives and traffic counters. Every rank's verdict
-// is reduced: the process exits non-zero on every rank if any rank found a failure.
-#include <mpi.h>
-
+// compositor; plus the MPI communicator's collectives and traffic counters. Each test's verdict
+// is collected from every rank (tests/mpi/mpi_test_main.h).
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -14,31 +12,24 @@
 #include <sstream>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "deltacast/compositing.h"
 #include "deltacast/exchange.h"
 #include "deltacast/gather.h"
-#include "deltacast/mpi_communicator.h"
 #include "deltacast/regions.h"
 #include "deltacast/swap_composite.h"
+#include "mpi_test_main.h"
 
 namespace deltacast {
 namespace {
 
+// The checks of one test: each failed one is a failure of the test on this rank, with its text.
 class Verdict {
  public:
-  explicit Verdict(int rank) : rank_(rank) {}
   void expect(bool ok, const std::string& what) {
-    ++checks_;
-    if (ok) return;
-    ++failures_;
-    if (failures_ <= 20) std::fprintf(stderr, "rank %d: FAILED %s\n", rank_, what.c_str());
+    if (!ok) ADD_FAILURE() << what;
   }
-  int failures() const { return failures_; }
-  int checks() const { return checks_; }
-
- private:
-  int rank_;
-  int failures_ = 0, checks_ = 0;
 };
 
 // Deterministic in the seed alone (mt19937_64's output sequence is fixed by the standard; the
@@ -471,10 +462,14 @@ void check_communicator(Communicator& comm, Verdict& v) {
   v.expect(comm.counters().bytes_to[static_cast<std::size_t>(right)] == 7, "exchange bytes_to");
 }
 
-int run() {
-  const std::unique_ptr<Communicator> comm = make_mpi_communicator();
-  Verdict v(comm->rank());
-  check_communicator(*comm, v);
+TEST(ExchangeMpi, CommunicatorCollectivesAndCounters) {
+  Verdict v;
+  check_communicator(mpi_test::world(), v);
+}
+
+TEST(ExchangeMpi, EveryCaseMatchesTheSerialCompositor) {
+  Communicator* comm = &mpi_test::world();
+  Verdict v;
   std::vector<Case> cases;
   std::uint64_t seed = 1;
   for (const auto& [w, h] : {std::pair{64, 48}, std::pair{61, 37}}) {
@@ -491,8 +486,12 @@ int run() {
       check_sparse(*comm, c, format, v);
     }
   }
+}
 
+TEST(ExchangeMpi, ZeroPixelsMoveTheSameBytes) {
   // A frame of zero pixels (the paper's redistribution-only test program) moves the same bytes.
+  Communicator* comm = &mpi_test::world();
+  Verdict v;
   {
     const RegionGrid grid{64, 64, 8};
     const auto owner = assign_regions(grid, comm->size(), Assignment::Random, 5);
@@ -505,7 +504,11 @@ int run() {
     v.expect(s0.bytes_sent == s1.bytes_sent && s0.bytes_to == s1.bytes_to,
              "zero-pixel redistribution moves the same bytes");
   }
+}
 
+TEST(ExchangeMpi, RadixKOfTheRankCountIsDirectSend) {
+  Communicator* comm = &mpi_test::world();
+  Verdict v;
   // Radix-k with the single factor n is direct send of n regions: on a screen of n squares side
   // by side its strips are the regions, the j-th from the front owned by the rank at position j
   // (here the blocks in reverse order), so every rank sends the same bytes in the same messages
@@ -548,29 +551,7 @@ int run() {
       }
     }
   }
-
-  int failed = v.failures() > 0 ? 1 : 0;
-  int any_failed = 0;
-  MPI_Allreduce(&failed, &any_failed, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  if (comm->rank() == 0) {
-    std::printf("exchange_mpi_test: %d ranks, %d checks on rank 0, %s\n", comm->size(), v.checks(),
-                any_failed ? "FAILED" : "passed");
-  }
-  return any_failed;
 }
 
 }  // namespace
 }  // namespace deltacast
-
-int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  int code = 1;
-  try {
-    code = deltacast::run();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "exchange_mpi_test: %s\n", e.what());
-    MPI_Abort(MPI_COMM_WORLD, 2);
-  }
-  MPI_Finalize();
-  return code;
-}
