@@ -1,4 +1,4 @@
-# Whole-pipeline tests under mpirun; each reduces every rank's verdict.
+# Whole-pipeline tests under mpirun, on the GoogleTest MPI main (each test's verdict from every rank).
 
 # The GoogleTest main of the MPI tests: each test's verdict collected from every rank.
 add_library(deltacast_mpi_test_main STATIC mpi_test_main.cpp)
@@ -8,8 +8,7 @@ target_include_directories(deltacast_mpi_test_main PUBLIC ${CMAKE_CURRENT_SOURCE
 deltacast_target_defaults(deltacast_mpi_test_main)
 
 add_executable(partition_mpi_test partition_mpi_test.cpp)
-target_link_libraries(partition_mpi_test
-  PRIVATE deltacast::app deltacast::mpi_communicator MPI::MPI_CXX)
+target_link_libraries(partition_mpi_test PRIVATE deltacast::app deltacast_mpi_test_main MPI::MPI_CXX)
 deltacast_target_defaults(partition_mpi_test)
 deltacast_add_mpi_test(NAME partition_invariance COMMAND $<TARGET_FILE:partition_mpi_test>
                        TIMEOUT 300)

@@ -4,14 +4,15 @@
 // also renders each scene with the one-rank pipeline (a SerialCommunicator) and compares, and
 // checks that the sparse frame is bit for bit the dense one. Every rank checks its own reported
 // bytes against a count it makes from the rectangles (dense) and from the local images' pixels
-// (sparse: the active pixels and their runs). Verdicts are reduced over ranks, so a failure
-// anywhere fails the test on every rank.
+// (sparse: the active pixels and their runs). One test per scene, its verdict collected from
+// every rank (mpi_test_main.h).
 #include <mpi.h>
 
 #include <unistd.h>
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -20,19 +21,21 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "deltacast/camera.h"
+#include "deltacast/collective.h"
 #include "deltacast/frame_loop.h"
-#include "deltacast/mpi_communicator.h"
 #include "deltacast/options.h"
 #include "deltacast/ray_caster.h"
 #include "deltacast/regions.h"
 #include "deltacast/serial_communicator.h"
 #include "deltacast/visibility.h"
 #include "deltacast/wire_format.h"
+#include "mpi_test_main.h"
 
+namespace deltacast {
 namespace {
-
-using namespace deltacast;
 
 struct Scene {
   std::string name;
@@ -301,17 +304,7 @@ std::uint64_t counted_bytes(Communicator& comm, const Options& options, FramePip
   return by_sender[static_cast<std::size_t>(position[static_cast<std::size_t>(comm.rank())])];
 }
 
-int check_bytes(Communicator& comm, const Scene& scene, const char* layout, std::uint64_t reported,
-                std::uint64_t counted) {
-  if (reported == counted) return 0;
-  std::fprintf(stderr, "[%s, %s] rank %d reported %llu bytes sent, counted %llu\n",
-               scene.name.c_str(), layout, comm.rank(), static_cast<unsigned long long>(reported),
-               static_cast<unsigned long long>(counted));
-  return 1;
-}
-
-int run_scene(Communicator& comm, const Scene& scene) {
-  int failures = 0;
+void check_scene(Communicator& comm, const Scene& scene) {
   const bool root = comm.rank() == kRoot;
   Options options = options_of(scene.args);
   validate_for_ranks(options, comm.size());
@@ -321,8 +314,8 @@ int run_scene(Communicator& comm, const Scene& scene) {
   const Camera camera(pipeline.start_camera());
   const FrameResult result = pipeline.render(camera);
   // Bytes reported = bytes of the non-empty fragments, counted here from the rectangles.
-  failures += check_bytes(comm, scene, "dense", result.record.bytes_sent,
-                          counted_bytes(comm, options, pipeline, camera, result.local));
+  EXPECT_EQ(result.record.bytes_sent, counted_bytes(comm, options, pipeline, camera, result.local))
+      << "dense: bytes reported against bytes counted";
 
   // The same frame with sparse fragments: bytes counted from the active pixels and their runs,
   // and the frame bit for bit the dense one.
@@ -330,19 +323,15 @@ int run_scene(Communicator& comm, const Scene& scene) {
   sparse_options.sparse = true;
   FramePipeline sparse_pipeline(comm, sparse_options, resolve_run(sparse_options, comm));
   const FrameResult sparse = sparse_pipeline.render(camera);
-  failures +=
-      check_bytes(comm, scene, "sparse", sparse.record.bytes_sent,
-                  counted_bytes(comm, sparse_options, sparse_pipeline, camera, sparse.local));
+  EXPECT_EQ(sparse.record.bytes_sent,
+            counted_bytes(comm, sparse_options, sparse_pipeline, camera, sparse.local))
+      << "sparse: bytes reported against bytes counted";
 
   if (root) {
     const bool same = sparse.frame.rect() == result.frame.rect() &&
                       std::memcmp(sparse.frame.pixels().data(), result.frame.pixels().data(),
                                   result.frame.pixels().size() * sizeof(Rgba)) == 0;
-    if (!same) {
-      std::printf("[%s] %d ranks: the sparse frame differs from the dense one: FAILED\n",
-                  scene.name.c_str(), comm.size());
-      ++failures;
-    }
+    EXPECT_TRUE(same) << "the sparse frame differs from the dense one";
     SerialCommunicator serial;
     // The one-rank frame is direct's (radix-k's factors are for the rank count under test).
     Options one_rank = options;
@@ -355,13 +344,14 @@ int run_scene(Communicator& comm, const Scene& scene) {
     const bool ok = diff <= scene.tolerance && alpha > 0.2f;
     std::printf(
         "[%s] %d ranks: max abs difference %.3g (allowed %.3g), max alpha %.3f, "
-        "%llu bytes sent dense, %llu sparse (rank 0): %s\n",
+        "%llu bytes sent dense, %llu sparse (rank 0)\n",
         scene.name.c_str(), comm.size(), static_cast<double>(diff),
         static_cast<double>(scene.tolerance), static_cast<double>(alpha),
         static_cast<unsigned long long>(result.record.bytes_sent),
-        static_cast<unsigned long long>(sparse.record.bytes_sent), ok ? "ok" : "FAILED");
+        static_cast<unsigned long long>(sparse.record.bytes_sent));
+    EXPECT_LE(diff, scene.tolerance) << "the frame against the one-rank frame";
+    EXPECT_GT(alpha, 0.2f) << "the one-rank frame is nearly empty";
     if (!ok) {
-      ++failures;
       if (diff < 1e29f) {
         const Rgba p = result.frame.at(wx, wy), q = reference.at(wx, wy);
         std::printf("  worst pixel (%d, %d): %g %g %g %g against %g %g %g %g\n", wx, wy,
@@ -371,7 +361,6 @@ int run_scene(Communicator& comm, const Scene& scene) {
       }
     }
   }
-  return failures;
 }
 
 // A blob and a ridge on a 23 x 17 x 29 lattice, as big-endian uint16 raw and as a float32 NRRD
@@ -407,137 +396,149 @@ void write_test_volumes(const std::string& stem) {
   std::fclose(nrrd);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  int failures = 0;
-  {
-    auto comm = make_mpi_communicator();
-    const std::vector<std::string> base{"--image", "72x64", "--region", "8"};
-    // Exact frames: adaptive ray termination off, unless the scene sets it.
-    const auto with = [&](std::vector<std::string> extra) {
-      std::vector<std::string> a = base;
-      a.insert(a.end(), extra.begin(), extra.end());
-      if (std::find(a.begin(), a.end(), "--art") == a.end()) a.insert(a.end(), {"--art", "1"});
-      if (std::find(a.begin(), a.end(), "--volume") == a.end()) {
-        a.insert(a.end(), {"--volume", "gaussian:40"});
-      }
-      return a;
-    };
-    std::vector<Scene> scenes;
-    for (const char* mode : {"iso", "dvr"}) {
-      const std::string m = mode;
-      scenes.push_back({m + " oblique perspective", with({"--mode", m}), 1e-5f});
-      scenes.push_back({m + " orthographic",
-                        with({"--mode", m, "--ortho", "1.3", "--eye", "1.9,-0.7,1.4"}), 1e-5f});
-      scenes.push_back({m + " eye inside the volume",
-                        with({"--mode", m, "--eye", "0.45,0.52,0.57", "--look-at", "0.7,0.3,0.2",
-                              "--fovy", "80"}),
-                        1e-5f});
-      scenes.push_back(
-          {m + " non-cubic volume, blocks do not divide",
-           with({"--mode", m, "--volume", "gaussian:37x29x23", "--eye", "-1.2,1.6,2.2"}), 1e-5f});
-      scenes.push_back({m + " p2p exchange, contiguous regions",
-                        with({"--mode", m, "--exchange", "p2p", "--assign", "contiguous"}), 1e-5f});
-      scenes.push_back({m + " alltoallv exchange, interleaved regions",
-                        with({"--mode", m, "--exchange", "alltoallv", "--assign", "interleaved"}),
-                        1e-5f});
-    }
-    // Shaded dvr lights each sample from the same global voxel reads whichever block takes it.
-    scenes.push_back(
-        {"dvr shaded, oblique perspective", with({"--mode", "dvr", "--shade", "on"}), 1e-5f});
-    scenes.push_back({"dvr shaded, eye inside the volume, 2 threads",
-                      with({"--mode", "dvr", "--shade", "on", "--eye", "0.45,0.52,0.57",
-                            "--look-at", "0.7,0.3,0.2", "--fovy", "80", "--threads", "2"}),
-                      1e-5f});
-    scenes.push_back({"dvr shaded, non-cubic volume, orthographic, octree off",
-                      with({"--mode", "dvr", "--shade", "on", "--volume", "gaussian:37x29x23",
-                            "--ortho", "1.3", "--eye", "-1.2,1.6,2.2", "--octree", "off"}),
-                      1e-5f});
-    // Binary swap composites the same blocks in the same visibility order, in another grouping:
-    // over() is associative, so only float rounding (and the wire format's, once per round)
-    // separates its frame from the one-rank one.
-    for (const char* mode : {"iso", "dvr"}) {
-      const std::string m = mode;
-      scenes.push_back({m + " binary swap, oblique perspective",
-                        with({"--mode", m, "--composite", "binary-swap"}), 1e-5f});
-      scenes.push_back({m + " binary swap, eye inside the volume",
-                        with({"--mode", m, "--composite", "binary-swap", "--eye", "0.45,0.52,0.57",
-                              "--look-at", "0.7,0.3,0.2", "--fovy", "80"}),
-                        1e-5f});
-      scenes.push_back({m + " binary swap, non-cubic volume, orthographic",
-                        with({"--mode", m, "--composite", "binary-swap", "--volume",
-                              "gaussian:37x29x23", "--ortho", "1.3", "--eye", "-1.2,1.6,2.2"}),
-                        1e-5f});
-    }
-    // Radix-k with IceT's factors for the rank count, and with one group of every rank (one
-    // round, direct send of n strips).
-    for (const char* mode : {"iso", "dvr"}) {
-      const std::string m = mode;
-      scenes.push_back({m + " radix-k",
-                        with({"--mode", m, "--composite", "radix-k", "--eye", "-1.2,1.6,2.2"}),
-                        1e-5f});
-    }
-    const std::string one_round =
-        comm->size() > 1 ? "radix-k:" + std::to_string(comm->size()) : "radix-k";
-    scenes.push_back({"dvr radix-k in one round, orthographic",
-                      with({"--mode", "dvr", "--composite", one_round, "--ortho", "1.3", "--eye",
-                            "1.9,-0.7,1.4"}),
-                      1e-5f});
-    scenes.push_back({"dvr binary swap, half-float wire",
-                      with({"--mode", "dvr", "--composite", "binary-swap", "--wire", "half"}),
-                      1e-5f + 3.0f / 2048.0f});
-    scenes.push_back({"iso octree off, 2 threads, half-float wire",
-                      with({"--octree", "off", "--threads", "2", "--wire", "half"}),
-                      1e-5f + 3.0f / 2048.0f});
-    // With adaptive ray termination at T each image stops short of the exact one by at most
-    // 1 - T per channel (colours are at most 1), so the two frames differ by at most 1 - T.
-    scenes.push_back({"dvr with termination at 0.9",
-                      with({"--mode", "dvr", "--art", "0.9", "--opacity-unit", "0.004"}),
-                      0.1f + 1e-5f});
-    scenes.push_back({"iso translucent surfaces with termination at 0.9",
-                      with({"--surface-opacity", "0.6", "--art", "0.9"}), 0.1f + 1e-5f});
-    // File volumes: written by the root, read per block by every rank.
-    // File volumes: the root writes them into a fresh temporary folder and tells the others where.
-    std::string folder(256, '\0');
-    if (comm->rank() == kRoot) {
-      std::string pattern = (std::filesystem::temp_directory_path() / "deltacast_XXXXXX").string();
-      if (::mkdtemp(pattern.data()) == nullptr) pattern.clear();
-      std::copy(pattern.begin(), pattern.end(), folder.begin());
-    }
-    comm->broadcast(std::as_writable_bytes(std::span<char>(folder.data(), folder.size())), kRoot);
-    folder.resize(folder.find('\0'));
-    const std::string stem = folder + "/volume";
-    if (comm->rank() == kRoot && !folder.empty()) write_test_volumes(stem);
-    comm->barrier();
-    for (const char* mode : {"iso", "dvr"}) {
-      const std::string m = mode;
-      scenes.push_back({m + " raw file, odd dims, anisotropic spacing",
-                        with({"--mode", m, "--volume", stem + ".raw", "--dims", "23,17,29",
-                              "--type", "uint16", "--endian", "big", "--spacing", "1,1.5,0.75"}),
-                        1e-5f});
-      scenes.push_back({m + " NRRD file", with({"--mode", m, "--volume", stem + ".nrrd"}), 1e-5f});
-    }
-    scenes.push_back(
-        {"dvr shaded, raw file, anisotropic spacing",
-         with({"--mode", "dvr", "--shade", "on", "--volume", stem + ".raw", "--dims", "23,17,29",
-               "--type", "uint16", "--endian", "big", "--spacing", "1,1.5,0.75"}),
-         1e-5f});
-    for (const Scene& s : scenes) {
-      try {
-        failures += run_scene(*comm, s);
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "[%s] rank %d: %s\n", s.name.c_str(), comm->rank(), e.what());
-        ++failures;
-      }
-    }
-    failures =
-        static_cast<int>(comm->allreduce(static_cast<std::uint64_t>(failures), ReduceOp::Sum));
-    if (comm->rank() == kRoot) {
-      std::printf("%s: %d failure(s) over all ranks\n", failures ? "FAILED" : "passed", failures);
-    }
+// The stem of the test volumes, which the root writes into a fresh temporary folder on the first
+// call (collective: every rank makes it, in the same test).
+std::string test_volume_stem() {
+  static std::string stem;
+  if (!stem.empty()) return stem;
+  Communicator& comm = mpi_test::world();
+  std::string folder(256, '\0');
+  if (comm.rank() == kRoot) {
+    std::string pattern = (std::filesystem::temp_directory_path() / "deltacast_XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) pattern.clear();
+    std::copy(pattern.begin(), pattern.end(), folder.begin());
   }
-  MPI_Finalize();
-  return failures == 0 ? 0 : 1;
+  comm.broadcast(std::as_writable_bytes(std::span<char>(folder.data(), folder.size())), kRoot);
+  folder.resize(folder.find('\0'));
+  stem = folder + "/volume";
+  if (comm.rank() == kRoot && !folder.empty()) write_test_volumes(stem);
+  comm.barrier();
+  return stem;
 }
+
+// The scenes at `ranks` ranks, the file volumes at `stem` (their number does not depend on either).
+std::vector<Scene> make_scenes(int ranks, const std::string& stem) {
+  const std::vector<std::string> base{"--image", "72x64", "--region", "8"};
+  // Exact frames: adaptive ray termination off, unless the scene sets it.
+  const auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    if (std::find(a.begin(), a.end(), "--art") == a.end()) a.insert(a.end(), {"--art", "1"});
+    if (std::find(a.begin(), a.end(), "--volume") == a.end()) {
+      a.insert(a.end(), {"--volume", "gaussian:40"});
+    }
+    return a;
+  };
+  std::vector<Scene> scenes;
+  for (const char* mode : {"iso", "dvr"}) {
+    const std::string m = mode;
+    scenes.push_back({m + " oblique perspective", with({"--mode", m}), 1e-5f});
+    scenes.push_back({m + " orthographic",
+                      with({"--mode", m, "--ortho", "1.3", "--eye", "1.9,-0.7,1.4"}), 1e-5f});
+    scenes.push_back(
+        {m + " eye inside the volume",
+         with({"--mode", m, "--eye", "0.45,0.52,0.57", "--look-at", "0.7,0.3,0.2", "--fovy", "80"}),
+         1e-5f});
+    scenes.push_back({m + " non-cubic volume, blocks do not divide",
+                      with({"--mode", m, "--volume", "gaussian:37x29x23", "--eye", "-1.2,1.6,2.2"}),
+                      1e-5f});
+    scenes.push_back({m + " p2p exchange, contiguous regions",
+                      with({"--mode", m, "--exchange", "p2p", "--assign", "contiguous"}), 1e-5f});
+    scenes.push_back({m + " alltoallv exchange, interleaved regions",
+                      with({"--mode", m, "--exchange", "alltoallv", "--assign", "interleaved"}),
+                      1e-5f});
+  }
+  // Shaded dvr lights each sample from the same global voxel reads whichever block takes it.
+  scenes.push_back(
+      {"dvr shaded, oblique perspective", with({"--mode", "dvr", "--shade", "on"}), 1e-5f});
+  scenes.push_back({"dvr shaded, eye inside the volume, 2 threads",
+                    with({"--mode", "dvr", "--shade", "on", "--eye", "0.45,0.52,0.57", "--look-at",
+                          "0.7,0.3,0.2", "--fovy", "80", "--threads", "2"}),
+                    1e-5f});
+  scenes.push_back({"dvr shaded, non-cubic volume, orthographic, octree off",
+                    with({"--mode", "dvr", "--shade", "on", "--volume", "gaussian:37x29x23",
+                          "--ortho", "1.3", "--eye", "-1.2,1.6,2.2", "--octree", "off"}),
+                    1e-5f});
+  // Binary swap composites the same blocks in the same visibility order, in another grouping:
+  // over() is associative, so only float rounding (and the wire format's, once per round)
+  // separates its frame from the one-rank one.
+  for (const char* mode : {"iso", "dvr"}) {
+    const std::string m = mode;
+    scenes.push_back({m + " binary swap, oblique perspective",
+                      with({"--mode", m, "--composite", "binary-swap"}), 1e-5f});
+    scenes.push_back({m + " binary swap, eye inside the volume",
+                      with({"--mode", m, "--composite", "binary-swap", "--eye", "0.45,0.52,0.57",
+                            "--look-at", "0.7,0.3,0.2", "--fovy", "80"}),
+                      1e-5f});
+    scenes.push_back({m + " binary swap, non-cubic volume, orthographic",
+                      with({"--mode", m, "--composite", "binary-swap", "--volume",
+                            "gaussian:37x29x23", "--ortho", "1.3", "--eye", "-1.2,1.6,2.2"}),
+                      1e-5f});
+  }
+  // Radix-k with IceT's factors for the rank count, and with one group of every rank (one
+  // round, direct send of n strips).
+  for (const char* mode : {"iso", "dvr"}) {
+    const std::string m = mode;
+    scenes.push_back({m + " radix-k",
+                      with({"--mode", m, "--composite", "radix-k", "--eye", "-1.2,1.6,2.2"}),
+                      1e-5f});
+  }
+  const std::string one_round = ranks > 1 ? "radix-k:" + std::to_string(ranks) : "radix-k";
+  scenes.push_back(
+      {"dvr radix-k in one round, orthographic",
+       with({"--mode", "dvr", "--composite", one_round, "--ortho", "1.3", "--eye", "1.9,-0.7,1.4"}),
+       1e-5f});
+  scenes.push_back({"dvr binary swap, half-float wire",
+                    with({"--mode", "dvr", "--composite", "binary-swap", "--wire", "half"}),
+                    1e-5f + 3.0f / 2048.0f});
+  scenes.push_back({"iso octree off, 2 threads, half-float wire",
+                    with({"--octree", "off", "--threads", "2", "--wire", "half"}),
+                    1e-5f + 3.0f / 2048.0f});
+  // With adaptive ray termination at T each image stops short of the exact one by at most
+  // 1 - T per channel (colours are at most 1), so the two frames differ by at most 1 - T.
+  scenes.push_back({"dvr with termination at 0.9",
+                    with({"--mode", "dvr", "--art", "0.9", "--opacity-unit", "0.004"}),
+                    0.1f + 1e-5f});
+  scenes.push_back({"iso translucent surfaces with termination at 0.9",
+                    with({"--surface-opacity", "0.6", "--art", "0.9"}), 0.1f + 1e-5f});
+  for (const char* mode : {"iso", "dvr"}) {
+    const std::string m = mode;
+    scenes.push_back({m + " raw file, odd dims, anisotropic spacing",
+                      with({"--mode", m, "--volume", stem + ".raw", "--dims", "23,17,29", "--type",
+                            "uint16", "--endian", "big", "--spacing", "1,1.5,0.75"}),
+                      1e-5f});
+    scenes.push_back({m + " NRRD file", with({"--mode", m, "--volume", stem + ".nrrd"}), 1e-5f});
+  }
+  scenes.push_back(
+      {"dvr shaded, raw file, anisotropic spacing",
+       with({"--mode", "dvr", "--shade", "on", "--volume", stem + ".raw", "--dims", "23,17,29",
+             "--type", "uint16", "--endian", "big", "--spacing", "1,1.5,0.75"}),
+       1e-5f});
+  return scenes;
+}
+
+class PartitionInvariance : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(PartitionInvariance, FrameMatchesOneRankAndBytesMatchTheirCount) {
+  Communicator& comm = mpi_test::world();
+  static const std::vector<Scene> scenes = make_scenes(comm.size(), test_volume_stem());
+  const Scene& scene = scenes[GetParam()];
+  SCOPED_TRACE(scene.name);
+  check_scene(comm, scene);
+}
+
+// Test names from the scenes' own: letters and digits, the rest as underscores.
+std::string scene_test_name(const ::testing::TestParamInfo<std::size_t>& param) {
+  std::string name = make_scenes(1, "")[param.param].name;
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, PartitionInvariance,
+                         ::testing::Range<std::size_t>(0, make_scenes(1, "").size()),
+                         scene_test_name);
+
+}  // namespace
+}  // namespace deltacast
