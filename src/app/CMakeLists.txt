@@ -34,6 +34,10 @@ deltacast_add_library(app
   PUBLIC deltacast::render deltacast::composite deltacast::mesh_map deltacast::volume glm::glm
   PRIVATE OpenEXR::OpenEXR PNG::PNG CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# The version --version prints, from project(VERSION).
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/deltacast/version.h @ONLY)
+target_include_directories(deltacast_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/include)
+
 add_executable(deltacast main.cpp)
 target_link_libraries(deltacast PRIVATE deltacast::app deltacast::mpi_communicator MPI::MPI_CXX)
 deltacast_target_defaults(deltacast)

@@ -21,6 +21,7 @@
 #include "deltacast/quote.h"
 #include "deltacast/scene.h"
 #include "deltacast/tf_presets.h"
+#include "deltacast/version.h"
 #include "deltacast/volume_source.h"
 #include "deltacast/volume_spec.h"
 #include "text_parse.h"
@@ -241,7 +242,6 @@ ParseResult parse_options(int argc, const char* const* argv) {
   std::string assign = "random", exchange = "p2p", topology = "mesh", exr_type = "half";
   std::string surface_colour = "0.95,0.80,0.55";
   float ortho = 0.0f;
-  bool version = false;
   std::string art = "0.98";
 
   app.add_option("--volume", o.volume,
@@ -432,7 +432,8 @@ ParseResult parse_options(int argc, const char* const* argv) {
                "existing one ends the run before any work");
   app.add_flag("--quiet", o.quiet,
                "print nothing but errors (no table, no progress line, no list of files written)");
-  app.add_flag("--version", version, "print the version and exit");
+  app.set_version_flag("--version", std::string("deltacast ") + DELTACAST_VERSION,
+                       "print the version and exit");
 
   // --help lists the options by section (in the order of each section's first option), then
   // the examples.
@@ -481,17 +482,16 @@ ParseResult parse_options(int argc, const char* const* argv) {
     result.exit_now = true;
     result.message = app.help();
     return result;
+  } catch (const CLI::CallForVersion& e) {
+    result.exit_now = true;
+    result.message = e.what();
+    return result;
   } catch (const CLI::ExtrasError& e) {
     const std::string hint = closest_option_hint(app, app.remaining());
     throw UserError((hint.empty() ? std::string(e.what()) : hint) + " (see deltacast --help)");
   } catch (const CLI::ParseError& e) {
     std::string what = e.what();
     throw UserError(what + " (see deltacast --help)");
-  }
-  if (version) {
-    result.exit_now = true;
-    result.message = "deltacast 0.1.0";
-    return result;
   }
   o.machine.link_bytes_per_s = link_mbps * 1e6;
   o.machine.hop_latency_s = hop_us * 1e-6;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "deltacast/check.h"
+#include "deltacast/version.h"
 
 namespace deltacast {
 namespace {
@@ -455,7 +456,8 @@ TEST(ParseOptions, HelpListsEveryOption) {
 TEST(ParseOptions, Version) {
   const ParseResult r = parse({"--version"});
   EXPECT_TRUE(r.exit_now);
-  EXPECT_EQ(r.message.rfind("deltacast ", 0), 0u) << r.message;
+  EXPECT_EQ(r.message, "deltacast " DELTACAST_VERSION);
+  EXPECT_NE(std::string(DELTACAST_VERSION), "");
 }
 
 TEST(ParseOptionsErrors, UnknownOptionsAndMissingValues) {
