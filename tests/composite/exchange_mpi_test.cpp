@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "deltacast/collective.h"
 #include "deltacast/compositing.h"
 #include "deltacast/exchange.h"
 #include "deltacast/gather.h"
@@ -465,6 +466,36 @@ void check_communicator(Communicator& comm, Verdict& v) {
 TEST(ExchangeMpi, CommunicatorCollectivesAndCounters) {
   Verdict v;
   check_communicator(mpi_test::world(), v);
+}
+
+TEST(ExchangeMpi, AgreedErrorsCarryTheLowestFailingRanksMessage) {
+  Communicator& comm = mpi_test::world();
+  const int n = comm.size();
+  EXPECT_EQ(agreed(comm, [&] { return comm.rank() + 1; }), comm.rank() + 1);
+  // Every rank from the middle on fails, each with its own message: every rank hears the first.
+  const int first = n / 2;
+  try {
+    (void)agreed(comm, [&] {
+      if (comm.rank() >= first) throw UserError("rank " + std::to_string(comm.rank()) + " failed");
+      return 0;
+    });
+    ADD_FAILURE() << "no rank threw";
+  } catch (const AgreedUserError& e) {
+    EXPECT_EQ(std::string(e.what()), "rank " + std::to_string(first) + " failed");
+  }
+  // Same-sized typed records to the root, in rank order.
+  const std::uint64_t mine[2] = {static_cast<std::uint64_t>(comm.rank()), 7};
+  const std::vector<std::uint64_t> all =
+      gather_to_root(comm, std::span<const std::uint64_t>(mine), 0);
+  if (comm.rank() == 0) {
+    ASSERT_EQ(all.size(), 2 * static_cast<std::size_t>(n));
+    for (int r = 0; r < n; ++r) {
+      EXPECT_EQ(all[2 * static_cast<std::size_t>(r)], static_cast<std::uint64_t>(r));
+      EXPECT_EQ(all[2 * static_cast<std::size_t>(r) + 1], 7u);
+    }
+  } else {
+    EXPECT_TRUE(all.empty());
+  }
 }
 
 TEST(ExchangeMpi, EveryCaseMatchesTheSerialCompositor) {
