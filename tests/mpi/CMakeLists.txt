@@ -29,7 +29,6 @@ deltacast_add_mpi_test(NAME dump_local COMMAND $<TARGET_FILE:dump_local_mpi_test
 # --algorithm image: frames equal object partition's, bricks moved equal a count from the need
 # sets.
 add_executable(image_partition_mpi_test image_partition_mpi_test.cpp)
-target_link_libraries(image_partition_mpi_test
-  PRIVATE deltacast::app deltacast::mpi_communicator MPI::MPI_CXX)
+target_link_libraries(image_partition_mpi_test PRIVATE deltacast::app deltacast_mpi_test_main)
 deltacast_target_defaults(image_partition_mpi_test)
 deltacast_add_mpi_test(NAME image_partition COMMAND $<TARGET_FILE:image_partition_mpi_test>)

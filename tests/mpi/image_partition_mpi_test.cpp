@@ -1,26 +1,28 @@
 // Image partition under mpirun: every frame of an orbit equals the object-partition frame of the
 // same scene, and the bricks moved equal a count made here from the need sets, without the cache
 // code: with --cache 0 every needed brick but the home one each frame, with a cache of the whole
-// volume each brick once, the first frame it is needed. Verdicts are reduced over ranks.
-#include <mpi.h>
-
+// volume each brick once, the first frame it is needed. One test per case, its verdict
+// collected from every rank (mpi_test_main.h).
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <set>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "deltacast/brick_need.h"
 #include "deltacast/camera.h"
+#include "deltacast/collective.h"
 #include "deltacast/frame_loop.h"
-#include "deltacast/mpi_communicator.h"
 #include "deltacast/options.h"
 #include "deltacast/regions.h"
+#include "mpi_test_main.h"
 
+namespace deltacast {
 namespace {
-
-using namespace deltacast;
 
 Options options_of(std::vector<std::string> args) {
   std::vector<const char*> argv{"deltacast"};
@@ -42,9 +44,8 @@ float max_difference(const Image& a, const Image& b) {
 }
 
 // `whole_cache`: the cache holds the whole volume (else --cache 0).
-int run_scene(Communicator& comm, const std::string& name, const std::vector<std::string>& args,
-              bool whole_cache) {
-  int failures = 0;
+void check_scene(Communicator& comm, const std::string& name, const std::vector<std::string>& args,
+                 bool whole_cache) {
   const int frames = 3;
   std::vector<std::string> object_args = args, image_args = args;
   object_args.insert(object_args.end(), {"--frames", std::to_string(frames)});
@@ -85,72 +86,58 @@ int run_scene(Communicator& comm, const std::string& name, const std::vector<std
       comm.allreduce(std::span<std::uint64_t>(column), ReduceOp::Sum);
       received = column.at(static_cast<std::size_t>(comm.rank()));
     }
-    if (received != expected || b.record.bricks_fetched != fetched ||
-        b.record.bricks_needed != need.size()) {
-      std::fprintf(stderr,
-                   "[%s] frame %d rank %d: received %llu bytes in %llu bricks of %llu needed, "
-                   "counted %llu bytes in %llu of %zu\n",
-                   name.c_str(), f, comm.rank(), static_cast<unsigned long long>(received),
-                   static_cast<unsigned long long>(b.record.bricks_fetched),
-                   static_cast<unsigned long long>(b.record.bricks_needed),
-                   static_cast<unsigned long long>(expected),
-                   static_cast<unsigned long long>(fetched), need.size());
-      ++failures;
-    }
+    EXPECT_EQ(received, expected) << "frame " << f << ": bytes received against counted";
+    EXPECT_EQ(b.record.bricks_fetched, fetched) << "frame " << f << ": bricks fetched";
+    EXPECT_EQ(b.record.bricks_needed, need.size()) << "frame " << f << ": bricks needed";
     if (comm.rank() == kRoot) {
       const float diff = max_difference(a.frame, b.frame);
       float alpha = 0.0f;
       for (const Rgba& p : a.frame.pixels()) alpha = std::max(alpha, p.a);
-      const bool ok = diff <= 1e-5f && alpha > 0.2f;
-      std::printf("[%s] %d ranks, frame %d: max abs difference %.3g, max alpha %.3f: %s\n",
+      std::printf("[%s] %d ranks, frame %d: max abs difference %.3g, max alpha %.3f\n",
                   name.c_str(), comm.size(), f, static_cast<double>(diff),
-                  static_cast<double>(alpha), ok ? "ok" : "FAILED");
-      if (!ok) ++failures;
+                  static_cast<double>(alpha));
+      EXPECT_LE(diff, 1e-5f) << "frame " << f << ": image partition against object partition";
+      EXPECT_GT(alpha, 0.2f) << "frame " << f << ": the frame is nearly empty";
     }
   }
-  return failures;
 }
+
+struct Case {
+  std::string name;
+  std::vector<std::string> args;
+  bool whole_cache;
+};
+const std::vector<Case> kCases{
+    {"iso random tiles, no cache", {"--volume", "gaussian:32", "--orbit", "4"}, false},
+    {"dvr shaded contiguous tiles, whole cache",
+     {"--volume", "gaussian:30x26x22", "--mode", "dvr", "--shade", "on", "--assign", "contiguous",
+      "--orbit", "6"},
+     true},
+    {"iso interleaved tiles, orthographic, eye turning, whole cache",
+     {"--volume", "gaussian:32", "--assign", "interleaved", "--ortho", "1.3", "--orbit", "25"},
+     true},
+    {"dvr eye inside the volume, no cache",
+     {"--volume", "gaussian:32", "--mode", "dvr", "--eye", "0.45,0.52,0.57", "--look-at",
+      "0.7,0.3,0.2", "--fovy", "80", "--orbit", "10"},
+     false},
+};
+
+class ImagePartitionMpi : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(ImagePartitionMpi, FramesEqualObjectPartitionAndBricksTheirCount) {
+  const Case& c = kCases[GetParam()];
+  SCOPED_TRACE(c.name);
+  check_scene(mpi_test::world(), c.name, c.args, c.whole_cache);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, ImagePartitionMpi, ::testing::Range<std::size_t>(0, kCases.size()),
+                         [](const ::testing::TestParamInfo<std::size_t>& param) {
+                           std::string name = kCases[param.param].name;
+                           for (char& ch : name) {
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           }
+                           return name;
+                         });
 
 }  // namespace
-
-int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  int failures = 0;
-  {
-    auto comm = make_mpi_communicator();
-    struct Case {
-      std::string name;
-      std::vector<std::string> args;
-      bool whole_cache;
-    };
-    const std::vector<Case> cases{
-        {"iso random tiles, no cache", {"--volume", "gaussian:32", "--orbit", "4"}, false},
-        {"dvr shaded contiguous tiles, whole cache",
-         {"--volume", "gaussian:30x26x22", "--mode", "dvr", "--shade", "on", "--assign",
-          "contiguous", "--orbit", "6"},
-         true},
-        {"iso interleaved tiles, orthographic, eye turning, whole cache",
-         {"--volume", "gaussian:32", "--assign", "interleaved", "--ortho", "1.3", "--orbit", "25"},
-         true},
-        {"dvr eye inside the volume, no cache",
-         {"--volume", "gaussian:32", "--mode", "dvr", "--eye", "0.45,0.52,0.57", "--look-at",
-          "0.7,0.3,0.2", "--fovy", "80", "--orbit", "10"},
-         false},
-    };
-    for (const Case& c : cases) {
-      try {
-        failures += run_scene(*comm, c.name, c.args, c.whole_cache);
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "[%s] rank %d: %s\n", c.name.c_str(), comm->rank(), e.what());
-        ++failures;
-      }
-    }
-    failures =
-        static_cast<int>(comm->allreduce(static_cast<std::uint64_t>(failures), ReduceOp::Sum));
-    if (comm->rank() == kRoot) {
-      std::printf("%s: %d failure(s) over all ranks\n", failures ? "FAILED" : "passed", failures);
-    }
-  }
-  MPI_Finalize();
-  return failures == 0 ? 0 : 1;
-}
+}  // namespace deltacast
