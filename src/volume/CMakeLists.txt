@@ -8,6 +8,8 @@ deltacast_add_library(volume INSTALL
     input_file.cpp
     posix_file.cpp
     raw_reader.cpp
+    nrrd_header.cpp
+    gzip_stream.cpp
     nrrd.cpp
     volume_source.cpp
   PUBLIC deltacast::core glm::glm
