@@ -12,7 +12,9 @@ deltacast_add_library(composite INSTALL
     exchange.cpp
     compositing.cpp
     gather.cpp
+    swap_schedule.cpp
     swap_composite.cpp
+    swap_gather.cpp
     fault_communicator.cpp
   PUBLIC deltacast::render glm::glm
   PRIVATE Imath::Imath)
