@@ -1,6 +1,7 @@
 #include "deltacast/nrrd.h"
 
 #include <array>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <utility>
@@ -67,58 +68,54 @@ std::int64_t skip_lines(const detail::PosixFile& file, std::int64_t offset, std:
   return offset;
 }
 
-struct GzipLayout {
-  std::string path;
-  glm::ivec3 dims{0};
-  ScalarType type = ScalarType::UInt8;
-  ByteOrder byte_order = ByteOrder::Little;
-  std::int64_t compressed_offset_bytes = 0;
-  std::int64_t skip_bytes = 0;  // decompressed bytes before the first sample
-};
-
-std::vector<float> read_gzip_box(const GzipLayout& g, const Box3i& box) {
-  const detail::PosixFile file(g.path);
-  const std::int64_t data_bytes = std::int64_t{g.dims.x} * g.dims.y * g.dims.z *
-                                  static_cast<std::int64_t>(scalar_size_bytes(g.type));
-  detail::GzipStream stream(file, g.compressed_offset_bytes, g.skip_bytes + data_bytes);
-  std::vector<float> values =
-      detail::read_box_runs(g.dims, g.type, g.byte_order, box, g.path,
-                            [&](std::int64_t offset, std::span<std::byte> dst) {
-                              stream.read_at(g.skip_bytes + offset, dst);
-                            });
+// The samples of a gzip NRRD lie in the decompressed stream as a raw file's lie in the file:
+// `samples` places them in the stream (data_offset_bytes counts decompressed bytes), the stream
+// starts at compressed_offset_bytes of the file.
+std::vector<float> read_gzip_box(const RawLayout& samples, std::int64_t compressed_offset_bytes,
+                                 const Box3i& box) {
+  const detail::PosixFile file(samples.path);
+  const std::int64_t skip = samples.data_offset_bytes;
+  detail::GzipStream stream(file, compressed_offset_bytes, skip + samples.data_bytes());
+  std::vector<float> values = detail::read_box_runs(
+      samples.dims, samples.type, samples.byte_order, box, samples.path,
+      [&](std::int64_t offset, std::span<std::byte> dst) { stream.read_at(skip + offset, dst); });
   // The box holding the last voxel also checks the stream's trailer, so a file cut just short
   // of its end is refused too.
-  if (box.hi == g.dims) stream.finish();
+  if (box.hi == samples.dims) stream.finish();
   return values;
 }
 
 class NrrdVolumeSource final : public VolumeSource {
  public:
-  NrrdVolumeSource(const NrrdHeader& header, RawLayout raw)
-      : grid_(header.grid()), value_range_(header.value_range), raw_(std::move(raw)) {}
-  NrrdVolumeSource(const NrrdHeader& header, GzipLayout gzip)
-      : grid_(header.grid()), value_range_(header.value_range), gzip_(std::move(gzip)) {}
+  // gzip_offset_bytes: where the gzip stream starts in the file; absent for raw data.
+  NrrdVolumeSource(const NrrdHeader& header, RawLayout samples,
+                   std::optional<std::int64_t> gzip_offset_bytes)
+      : grid_(header.grid()),
+        value_range_(header.value_range),
+        samples_(std::move(samples)),
+        gzip_offset_bytes_(gzip_offset_bytes) {}
 
   GridInfo grid() const override { return grid_; }
   VolumeDescription description() const override {
     VolumeDescription d;
     d.kind = VolumeKind::Nrrd;
-    d.path = raw_ ? raw_->path : gzip_->path;
-    d.type = raw_ ? raw_->type : gzip_->type;
-    d.byte_order = raw_ ? raw_->byte_order : gzip_->byte_order;
-    d.gzip = gzip_.has_value();
+    d.path = samples_.path;
+    d.type = samples_.type;
+    d.byte_order = samples_.byte_order;
+    d.gzip = gzip_offset_bytes_.has_value();
     d.value_range = value_range_;
     return d;
   }
   std::vector<float> read_box(const Box3i& box) const override {
-    return raw_ ? read_raw_box(*raw_, box) : read_gzip_box(*gzip_, box);
+    return gzip_offset_bytes_ ? read_gzip_box(samples_, *gzip_offset_bytes_, box)
+                              : read_raw_box(samples_, box);
   }
 
  private:
   GridInfo grid_;
   std::optional<ValueRange> value_range_;
-  std::optional<RawLayout> raw_;
-  std::optional<GzipLayout> gzip_;
+  RawLayout samples_;
+  std::optional<std::int64_t> gzip_offset_bytes_;
 };
 
 std::string data_path_of(const std::string& header_path, const std::string& data_file) {
@@ -161,7 +158,7 @@ std::unique_ptr<VolumeSource> open_nrrd_volume(const std::string& path) {
       throw UserError(s.str());
     }
     raw.data_offset_bytes = h.byte_skip < 0 ? file_bytes - data_bytes : start + h.byte_skip;
-    return std::make_unique<NrrdVolumeSource>(h, std::move(raw));
+    return std::make_unique<NrrdVolumeSource>(h, std::move(raw), std::nullopt);
   }
 
   if (file_bytes <= start) {
@@ -169,14 +166,14 @@ std::unique_ptr<VolumeSource> open_nrrd_volume(const std::string& path) {
                     ": the NRRD header announces gzip data, but the file holds no "
                     "bytes after the header");
   }
-  GzipLayout gzip{data_path, h.dims, h.type, order, start, h.byte_skip};
+  RawLayout in_stream{data_path, h.dims, h.type, order, h.byte_skip};
   {
     // Catches data that are not gzip at all when the volume is opened, not when a box is read.
     detail::GzipStream stream(data_file, start, 1);
     std::array<std::byte, 1> first{};
     stream.read_at(0, first);
   }
-  return std::make_unique<NrrdVolumeSource>(h, std::move(gzip));
+  return std::make_unique<NrrdVolumeSource>(h, std::move(in_stream), start);
 }
 
 }  // namespace deltacast
