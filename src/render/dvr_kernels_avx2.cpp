@@ -265,14 +265,12 @@ Rgba BlockCaster::cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int
               _mm256_add_epi32(_mm256_sub_epi32(ny, vlo_y),
                                _mm256_mullo_epi32(_mm256_sub_epi32(nz, vlo_z), size_y)),
               size_x));
-      const __m256 corner[8] = {_mm256_i32gather_ps(base, at, 4),
-                                _mm256_i32gather_ps(base + 1, at, 4),
-                                _mm256_i32gather_ps(base + v.dy, at, 4),
-                                _mm256_i32gather_ps(base + v.dy + 1, at, 4),
-                                _mm256_i32gather_ps(base + v.dz, at, 4),
-                                _mm256_i32gather_ps(base + v.dz + 1, at, 4),
-                                _mm256_i32gather_ps(base + v.dz + v.dy, at, 4),
-                                _mm256_i32gather_ps(base + v.dz + v.dy + 1, at, 4)};
+      // Corners x and x + 1 are adjacent: each of the four rows in 64-bit pairs.
+      __m256 corner[8];
+      gather_pairs(base, at, &corner[0], &corner[1]);
+      gather_pairs(base + v.dy, at, &corner[2], &corner[3]);
+      gather_pairs(base + v.dz, at, &corner[4], &corner[5]);
+      gather_pairs(base + v.dz + v.dy, at, &corner[6], &corner[7]);
       const __m256 value = trilinear8(corner, fx, fy, fz);
       // StepTable::lookup's table position, clamped as StepTable::entry does.
       __m256 x = _mm256_mul_ps(_mm256_sub_ps(value, t_lo), t_scale);
@@ -296,7 +294,9 @@ Rgba BlockCaster::cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int
               return lit_if_seen(s, stats, [&] { return LightTerms{colour[b], specular[b]}; });
             });
       } else {
-        j = accumulate_batch(r, k, e, f, m, clear, art, &acc, &done, stats);
+        // Inline here rather than accumulate_batch's out-of-line call: the same operations.
+        j = accumulate_leading(table_entries_, e, f, m, clear, art, &acc, &done,
+                               [](int, __m128 s) { return s; });
       }
       taken += static_cast<std::uint64_t>(j);
       k += j;
