@@ -24,7 +24,10 @@ deltacast_add_library(app
     memory_budget.cpp
     output_file.cpp
     output_paths.cpp
-    options.cpp
+    options_check.cpp
+    options_cli.cpp
+    options_output.cpp
+    options_volume.cpp
     peak_memory.cpp
     progress.cpp
     report.cpp
