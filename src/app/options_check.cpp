@@ -74,9 +74,7 @@ void parse_image_size(const std::string& text, CameraSpec* camera) {
 }
 
 // --algorithm and --cache, and the options image partition has no use for.
-void check_algorithm(const CLI::App& app, const std::string& algorithm, const std::string& cache,
-                     Options& o) {
-  o.algorithm = parse_enum(kAlgorithms, algorithm, "--algorithm");
+void check_algorithm(const CLI::App& app, const std::string& cache, Options& o) {
   const std::optional<std::uint64_t> bytes = detail::parse_whole<std::uint64_t>(cache);
   if (!bytes || cache.empty() || cache.front() < '0' || cache.front() > '9') {
     throw UserError("--cache " + quote_input(cache) +
@@ -137,13 +135,6 @@ void check_options(const CLI::App& app, const OptionTexts& t, Options& o) {
     }
     o.tf_range = r;
   }
-  const auto on_off = [](const std::string& text, const char* option) {
-    return parse_enum(kOnOff, text, option);
-  };
-  o.render.octree = on_off(t.octree, "--octree");
-  o.render.adaptive = on_off(t.adaptive, "--adaptive");
-  o.render.shade = on_off(t.shade, "--shade");
-  o.sparse = on_off(t.sparse, "--sparse");
   require(o.render.adaptive_tolerance >= 0.0f && std::isfinite(o.render.adaptive_tolerance),
           "--adaptive-tolerance", str(o.render.adaptive_tolerance), "give a tolerance >= 0");
   {
@@ -153,7 +144,6 @@ void check_options(const CLI::App& app, const OptionTexts& t, Options& o) {
   }
   require(o.render.threads >= 1 && o.render.threads <= 256, "--threads",
           std::to_string(o.render.threads), "give 1 to 256 threads");
-  o.wire_format = parse_enum(kWirePixelFormats, t.wire, "--wire");
   if (!t.blocks.empty())
     o.blocks = parse_ivec3(t.blocks, "--blocks", ',', "BX,BY,BZ such as 2,2,2");
   parse_image_size(t.image, &o.camera);
@@ -178,7 +168,6 @@ void check_options(const CLI::App& app, const OptionTexts& t, Options& o) {
   require(o.frames >= 1, "--frames", std::to_string(o.frames), "give at least 1 frame");
   require(std::isfinite(o.orbit_deg), "--orbit", str(o.orbit_deg), "give degrees per frame");
 
-  o.render.mode = parse_enum(kRenderModes, t.mode, "--mode");
   require(std::isfinite(o.render.iso.value), "--iso", str(o.render.iso.value), "give a number");
   const glm::vec3 colour = parse_vec3(t.surface_colour, "--surface-colour");
   for (int c = 0; c < 3; ++c) {
@@ -263,11 +252,9 @@ void check_options(const CLI::App& app, const OptionTexts& t, Options& o) {
     require(o.region_px <= std::max(o.camera.width_px, o.camera.height_px), "--region", t.region,
             "a region may not be larger than the image (" + t.image + ")");
   }
-  o.assignment = parse_enum(kAssignments, t.assign, "--assign");
-  o.exchange = parse_enum(kExchangeMethods, t.exchange, "--exchange");
   o.composite = naming_option("--composite", [&] { return parse_composite_choice(t.composite); });
   o.topology = parse_topology(t.topology);
-  check_algorithm(app, t.algorithm, t.cache, o);
+  check_algorithm(app, t.cache, o);
   // Bounded so that the modelled times stay finite and --emulate-network's hold is a real wait
   // (a latency of 1e300 us would overflow the sleep and skip it): 1 kB/s to 1 PB/s, up to 1 s.
   const auto bandwidth = [&](double mbps, const char* option) {
@@ -326,9 +313,8 @@ void check_options(const CLI::App& app, const OptionTexts& t, Options& o) {
     }
   }
 
-  o.network_time = parse_enum(kNetworkTimes, t.network_time, "--network-time");
   o.node = parse_node_option(t.node);
-  check_outputs(t, o);
+  check_outputs(o);
 }
 
 }  // namespace deltacast::detail

@@ -15,6 +15,24 @@ namespace deltacast {
 
 namespace detail {
 
+namespace {
+
+// Binds an option to its enum field through the enum's table (enum_names.h): the name given is
+// parsed without regard to case as the command line is read, an unknown one refused with the
+// table's message, and --help shows the field's default by name.
+template <class E, std::size_t N>
+CLI::Option* add_enum_option(CLI::App& app, const std::string& name, E& field,
+                             const EnumTable<E, N>& table, const std::string& help) {
+  CLI::Option* option = app.add_option_function<std::string>(
+      name,
+      [&field, &table, name](const std::string& text) { field = parse_enum(table, text, name); },
+      help);
+  option->default_str(std::string(name_of(table, field)));
+  return option;
+}
+
+}  // namespace
+
 void add_options(CLI::App& app, Options& o, OptionTexts& t) {
   app.add_option("--volume", o.volume,
                  "gaussian | gaussian:SIZE | gaussian:XxYxZ (the paper's analytic test data, "
@@ -46,8 +64,8 @@ void add_options(CLI::App& app, Options& o, OptionTexts& t) {
   app.add_option("--camera-path", o.camera_path_file,
                  "keyframe file ('time eye look-at up fovy' per line, see README) interpolated "
                  "over --frames; instead of --eye/--look-at/--up/--fovy/--orbit/--ortho");
-  app.add_option("--mode", t.mode, "iso (isosurface) | dvr (direct volume rendering)")
-      ->capture_default_str();
+  add_enum_option(app, "--mode", o.render.mode, kRenderModes,
+                  "iso (isosurface) | dvr (direct volume rendering)");
   app.add_option("--iso", o.render.iso.value,
                  "isovalue (iso mode); for file volumes the default is the middle of the data's "
                  "range")
@@ -80,15 +98,13 @@ void add_options(CLI::App& app, Options& o, OptionTexts& t) {
                  "adaptive ray termination: stop a ray at this opacity; 1 = off (exact)")
       ->type_name("FLOAT")
       ->capture_default_str();
-  app.add_option("--shade", t.shade,
-                 "dvr: light each sample by a headlight, its normal from the data's gradient "
-                 "(Blinn-Phong with --ambient, --diffuse, --specular, --shininess): on | off")
-      ->capture_default_str();
-  app.add_option("--octree", t.octree, "min/max octree empty-space skipping: on | off (exact)")
-      ->capture_default_str();
-  app.add_option("--adaptive", t.adaptive,
-                 "adaptive image-space sampling (Shu & Liu triangles): on | off (approximate)")
-      ->capture_default_str();
+  add_enum_option(app, "--shade", o.render.shade, kOnOff,
+                  "dvr: light each sample by a headlight, its normal from the data's gradient "
+                  "(Blinn-Phong with --ambient, --diffuse, --specular, --shininess): on | off");
+  add_enum_option(app, "--octree", o.render.octree, kOnOff,
+                  "min/max octree empty-space skipping: on | off (exact)");
+  add_enum_option(app, "--adaptive", o.render.adaptive, kOnOff,
+                  "adaptive image-space sampling (Shu & Liu triangles): on | off (approximate)");
   app.add_option("--adaptive-tolerance", o.render.adaptive_tolerance,
                  "largest corner colour difference a triangle may have without subdividing")
       ->capture_default_str();
@@ -102,16 +118,14 @@ void add_options(CLI::App& app, Options& o, OptionTexts& t) {
                  "side of the square compositing regions in pixels, or auto (at least 4 regions "
                  "per rank, at most 16 px)")
       ->capture_default_str();
-  app.add_option("--assign", t.assign,
-                 "region assignment: random (the paper's random interleaving) | interleaved "
-                 "(round robin) | contiguous")
-      ->capture_default_str();
+  add_enum_option(app, "--assign", o.assignment, kAssignments,
+                  "region assignment: random (the paper's random interleaving) | interleaved "
+                  "(round robin) | contiguous");
   t.seed = std::to_string(o.seed);
   app.add_option("--seed", t.seed, "seed of the random region assignment (0 to 2^64-1)")
       ->capture_default_str();
-  app.add_option("--exchange", t.exchange,
-                 "redistribution transport: alltoallv | p2p (non-blocking point-to-point)")
-      ->capture_default_str();
+  add_enum_option(app, "--exchange", o.exchange, kExchangeMethods,
+                  "redistribution transport: alltoallv | p2p (non-blocking point-to-point)");
   app.add_option("--composite", t.composite,
                  "compositing scheme: direct (send each region's fragments to its owner, the "
                  "paper's) | binary-swap (log2 rounds in visibility order; with a rank count that "
@@ -119,20 +133,18 @@ void add_options(CLI::App& app, Options& o, OptionTexts& t) {
                  "in front of them) | radix-k[:K1,K2,...] (rounds of groups of K ranks, factors "
                  "multiplying to the rank count; without them chosen as IceT does, 8 where it can)")
       ->capture_default_str();
-  app.add_option(
-         "--sparse", t.sparse,
-         "active-pixel encoding of the fragments, swap messages and gather: on (only the pixels "
-         "that are not empty on the wire, with the runs of empty and active ones, as "
-         "IceT's) | off (every pixel of each rectangle)")
-      ->capture_default_str();
-  app.add_option("--wire", t.wire,
-                 "pixel format of the redistribution and the gather: float32 (16 B/px, lossless) | "
-                 "half (8 B/px) | unorm8 (4 B/px)")
-      ->capture_default_str();
-  app.add_option("--algorithm", t.algorithm,
-                 "object (render the rank's block, redistribute and composite pixels) | image "
-                 "(render whole rays for the rank's screen tiles, fetching the bricks they meet)")
-      ->capture_default_str();
+  add_enum_option(
+      app, "--sparse", o.sparse, kOnOff,
+      "active-pixel encoding of the fragments, swap messages and gather: on (only the pixels "
+      "that are not empty on the wire, with the runs of empty and active ones, as "
+      "IceT's) | off (every pixel of each rectangle)");
+  add_enum_option(
+      app, "--wire", o.wire_format, kWirePixelFormats,
+      "pixel format of the redistribution and the gather: float32 (16 B/px, lossless) | "
+      "half (8 B/px) | unorm8 (4 B/px)");
+  add_enum_option(app, "--algorithm", o.algorithm, kAlgorithms,
+                  "object (render the rank's block, redistribute and composite pixels) | image "
+                  "(render whole rays for the rank's screen tiles, fetching the bricks they meet)");
   app.add_option("--cache", t.cache,
                  "with --algorithm image: bytes of fetched bricks each rank keeps across frames, "
                  "least recently used evicted first (0 = none)")
@@ -166,12 +178,11 @@ void add_options(CLI::App& app, Options& o, OptionTexts& t) {
   app.add_option("--receive-overhead-us", t.receive_us,
                  "software cost of one message at the receiver, per receive, in microseconds")
       ->capture_default_str();
-  app.add_option("--network-time", t.network_time,
-                 "network phases of the emulated frame time: measured (wall clock; needs a core "
-                 "per rank) | routed (the mesh model's prediction) | auto (measured when there "
-                 "are at least as many cores as ranks); under SMPI (scripts/delta.sh) auto and "
-                 "measured are the simulated clock's")
-      ->capture_default_str();
+  add_enum_option(app, "--network-time", o.network_time, kNetworkTimes,
+                  "network phases of the emulated frame time: measured (wall clock; needs a core "
+                  "per rank) | routed (the mesh model's prediction) | auto (measured when there "
+                  "are at least as many cores as ranks); under SMPI (scripts/delta.sh) auto and "
+                  "measured are the simulated clock's");
   app.add_option("--node", t.node,
                  "what prices each rank's render and composite compute: host (this machine's "
                  "thread CPU time) | i860 (the Delta's 40 MHz node, from the renderer's counts) "
@@ -183,9 +194,8 @@ void add_options(CLI::App& app, Options& o, OptionTexts& t) {
       ->capture_default_str();
   app.add_flag("--no-output", o.no_output, "write no EXR (for timing runs)");
   app.add_option("--png", o.png, "also write a PNG preview (sRGB, over black)");
-  app.add_option("--exr-type", t.exr_type,
-                 "EXR pixel type: " + enum_choices(kExrPixelTypes, " | ", " | "))
-      ->capture_default_str();
+  add_enum_option(app, "--exr-type", o.exr_type, kExrPixelTypes,
+                  "EXR pixel type: " + enum_choices(kExrPixelTypes, " | ", " | "));
   app.add_option("--report", o.report_path, "per-frame report file: NAME.json or NAME.csv");
   app.add_option("--dump-local", o.dump_local_dir,
                  "folder for every rank's local image of every frame, as EXRs whose data window "

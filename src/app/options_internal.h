@@ -15,21 +15,19 @@
 
 namespace deltacast::detail {
 
-// The options taken as text (or as a unit other than the one Options keeps), as given on the
-// command line, before they are checked and converted into Options.
+// The options taken as text (the enums are bound to their fields, options_cli.cpp) (or as a unit
+// other than the one Options keeps), as given on the command line, before they are checked and
+// converted into Options.
 struct OptionTexts {
-  std::string eye, look_at, up = "0,1,0", blocks, image = "256x256", mode = "iso";
-  std::string assign = "random", exchange = "p2p", topology = "mesh", exr_type = "half";
+  std::string eye, look_at, up = "0,1,0", blocks, image = "256x256", topology = "mesh";
   std::string surface_colour = "0.95,0.80,0.55";
   float ortho = 0.0f;
   std::string art = "0.98";
   std::string raw_dims, raw_type, raw_endian, raw_spacing, raw_skip, tf_range;
-  std::string octree = "on", adaptive = "off", shade = "off";
-  std::string region = "auto", seed, composite = "direct", sparse = "off", wire = "float32";
-  std::string algorithm = "object", cache = "0";
+  std::string region = "auto", seed, composite = "direct", cache = "0";
   // The modelled machine in MB/s and microseconds (Options keeps bytes/s and seconds).
   double link_mbps = 0, hop_us = 0, overhead_us = 0, node_mbps = 0, receive_us = 0;
-  std::string network_time = "auto", node = "host";
+  std::string node = "host";
 };
 
 // Declares every option on app, bound to o and t, with the --help sections and examples.
@@ -41,8 +39,8 @@ void resolve_volume(const OptionTexts& t, Options& o);
 void check_options(const CLI::App& app, const OptionTexts& t, Options& o);
 // --dump-local: that the folder can be created.
 void check_dump_folder(const std::string& dir);
-// --exr-type, --output, --png and --report.
-void check_outputs(const OptionTexts& t, Options& o);
+// --output, --png and --report.
+void check_outputs(Options& o);
 
 inline void require(bool ok, const std::string& option, const std::string& value,
                     const std::string& accepted) {

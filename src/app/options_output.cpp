@@ -1,4 +1,4 @@
-// The output options: --exr-type, --output, --png, --report and --dump-local, and the file names
+// The output options: --output, --png, --report and --dump-local, and the file names
 // of each frame.
 #include <unistd.h>
 
@@ -35,8 +35,7 @@ void check_dump_folder(const std::string& dir) {
   }
 }
 
-void check_outputs(const OptionTexts& t, Options& o) {
-  o.exr_type = parse_enum(kExrPixelTypes, t.exr_type, "--exr-type");
+void check_outputs(Options& o) {
   if (o.output.empty() && !o.no_output) {
     throw UserError("--output is empty: give an EXR file name, or --no-output");
   }
