@@ -452,7 +452,7 @@ class Xvfb:
         for number in range(140, 200):
             if os.path.exists(f"/tmp/.X{number}-lock"):
                 continue
-            proc = subprocess.Popen(["Xvfb", f":{number}", "-ac", "-nolisten", "tcp", "-screen",
+            proc = subprocess.Popen(["Xvfb", f":{number}", "-ac", "-noreset", "-nolisten", "tcp", "-screen",
                                      "0", "640x480x24"], stdout=subprocess.DEVNULL,
                                     stderr=subprocess.DEVNULL)
             socket = f"/tmp/.X11-unix/X{number}"
