@@ -379,18 +379,24 @@ std::vector<FrameReport> run_frames(Communicator& comm, const Options& options, 
       }
       clear_progress();
       if (!options.quiet) print_frame_row(out, reports.back(), frame == 0);
-      if (!options.redistribution_only && !options.no_output) {
-        write_frame(options, camera, frame, ranks, result.frame);
-      }
-      if (progress) {
-        out << progress_line(frame + 1, options.frames, wall_seconds() - start_wall_s)
-            << std::flush;
-      }
+    }
+    // The root writes; a failure (a full disk) is agreed so that every rank leaves together.
+    if (!options.redistribution_only && !options.no_output) {
+      agreed_run(comm, [&] {
+        if (root) write_frame(options, camera, frame, ranks, result.frame);
+      });
+    }
+    if (progress) {
+      out << progress_line(frame + 1, options.frames, wall_seconds() - start_wall_s) << std::flush;
     }
   }
   clear_progress();
   if (root && !options.quiet) print_summary(out, reports, source);
-  if (root && !options.report_path.empty()) write_report(options, reports, mesh);
+  if (!options.report_path.empty()) {
+    agreed_run(comm, [&] {
+      if (root) write_report(options, reports, mesh);
+    });
+  }
   if (root && !options.quiet) {
     if (const std::string line = outputs_written(options); !line.empty()) out << line << "\n";
   }

@@ -206,6 +206,11 @@ int main(int argc, char** argv) {
         remove_created_folders(created);
         if (comm->rank() == deltacast::kRoot) print_error(e.what());
         code = 2;
+      } catch (const deltacast::AgreedRunError& e) {
+        // Every rank has it (an output the root could not write): one line, the same exit.
+        remove_created_folders(created);
+        if (comm->rank() == deltacast::kRoot) print_error(e.what());
+        code = 3;
       }
     }
   } catch (const std::bad_alloc&) {

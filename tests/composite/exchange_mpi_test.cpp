@@ -10,6 +10,7 @@
 #include <numeric>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -495,6 +496,33 @@ TEST(ExchangeMpi, AgreedErrorsCarryTheLowestFailingRanksMessage) {
     }
   } else {
     EXPECT_TRUE(all.empty());
+  }
+}
+
+// The root's output that fails (a runtime error, as a full disk gives) reaches every rank as an
+// AgreedRunError with its message, a user error as an AgreedUserError; work that succeeds
+// everywhere throws nowhere.
+TEST(ExchangeMpi, AgreedRunCarriesTheRootsFailureAndItsKind) {
+  Communicator& comm = mpi_test::world();
+  const bool root = comm.rank() == kRoot;
+  int ran = 0;
+  agreed_run(comm, [&] { ++ran; });
+  EXPECT_EQ(ran, 1);
+  try {
+    agreed_run(comm, [&] {
+      if (root) throw std::runtime_error("cannot write f.exr: No space left on device");
+    });
+    ADD_FAILURE() << "no rank threw";
+  } catch (const AgreedRunError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write f.exr: No space left on device");
+  }
+  try {
+    agreed_run(comm, [&] {
+      if (root) throw UserError("f.exr names a folder");
+    });
+    ADD_FAILURE() << "no rank threw";
+  } catch (const AgreedUserError& e) {
+    EXPECT_EQ(std::string(e.what()), "f.exr names a folder");
   }
 }
 

@@ -9,9 +9,9 @@
    fault in the first frame leaves no file; a fault in the second leaves at most the first
    frame's file, whole: bit-identical to the run without the fault (exr_compare).
 2. Full disk (root only, needs mount): a 64 KiB tmpfs, filled but for 8 KiB, holds the output
-   folder. The folder is writable, so the run starts, and the EXR cannot be written: the run
-   must exit non-zero with one error line naming the file, and leave the tmpfs empty (the
-   temporary file is removed, no partial image appears).
+   folder. The folder is writable, so the run starts, and the EXR cannot be written: every rank
+   must exit 2 (the failure agreed, the job not aborted) with one error line naming the file,
+   and leave the tmpfs empty (the temporary file is removed, no partial image appears).
 3. Read-only folder (root only, needs mount; as root a mode-0555 folder is still writable): the
    output folder on a read-only tmpfs must be refused before rendering, as a user error (exit 2).
 Parts 2 and 3 print SKIPPED with the reason when the mount is not possible.
@@ -66,9 +66,10 @@ def check_rank_death(launcher, exe, compare, root, ranks):
         return problems
     print("no fault: rc 0 in %.1f s, wrote %s" % (secs, " ".join(written)))
 
-    # Of the 20 collective calls of this two-frame run at 4 ranks, two are the option checks in
-    # main, two set up the frame loop and each frame makes eight. n = 2 is the frame loop's first
-    # call, 6 lies inside the first frame's exchange, 15 inside the second frame.
+    # Of the 22 collective calls of this two-frame run at 4 ranks, two are the option checks in
+    # main, two set up the frame loop and each frame makes eight and then agrees on its write.
+    # n = 2 is the frame loop's first call, 6 lies inside the first frame's exchange, 15 inside
+    # the second frame.
     for rank in sorted({0, ranks - 1, ranks // 2}):
         for after in (2, 6, 15):
             work = os.path.join(root, "rank%d_after%d" % (rank, after))
@@ -143,8 +144,13 @@ def check_full_disk(launcher, exe, root):
         target = os.path.join(disk, "frame.exr")
         rc, out, secs = run(launcher + [exe] + COMMON + ["--image", "256x256", "--output", target])
         errors = [l for l in out.splitlines() if l.startswith(ERROR_PREFIX)]
-        if rc in (0, None):
-            problems.append("full disk: rc %s:\n%s" % (rc, out))
+        # The failed write is agreed on every rank, which then exits through MPI_Finalize with
+        # the user-error status: the job is not aborted (Open MPI's mpirun could hang in its own
+        # teardown after an MPI_Abort).
+        if rc != 2:
+            problems.append("full disk: rc %s, expected 2:\n%s" % (rc, out))
+        if "MPI_ABORT" in out:
+            problems.append("full disk: the job was aborted:\n%s" % out)
         if len(errors) != 1 or target not in errors[0]:
             problems.append("full disk: expected one error line naming %s:\n%s" % (target, out))
         left = [p for p in leftovers(disk) if p != filler]

@@ -4,8 +4,11 @@
 // Every function here is collective over `comm` (every rank calls it, in the same order).
 #pragma once
 
+#include <cstdint>
 #include <cstring>
+#include <exception>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -25,9 +28,22 @@ class AgreedUserError : public UserError {
   using UserError::UserError;
 };
 
+// A failure that is not the user's (an output that could not be written: a full disk) that every
+// rank has agreed on: printed once, on the root, and every rank exits with status 3 through
+// MPI_Finalize. Ending the job with MPI_Abort instead, while the other ranks wait in a later
+// collective or in MPI_Finalize, leaves it to the launcher's teardown, and Open MPI's mpirun
+// then now and then hangs or crashes in its own PMIx finalize after every rank is gone.
+class AgreedRunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class ErrorKind : std::uint8_t { User, Run };
+
 // Empty `message` on the ranks that succeeded. Returns when every rank passed an empty one;
-// otherwise every rank throws AgreedUserError with the message of the lowest failing rank.
-void agree_on_error(Communicator& comm, std::string message);
+// otherwise every rank throws, with the message and kind of the lowest failing rank,
+// AgreedUserError (kind User) or AgreedRunError (kind Run).
+void agree_on_error(Communicator& comm, std::string message, ErrorKind kind = ErrorKind::User);
 
 // Runs `build` on every rank; if any rank threw a UserError, every rank throws AgreedUserError
 // (agree_on_error), so that all leave together and one line is shown.
@@ -42,6 +58,28 @@ auto agreed(Communicator& comm, F&& build) {
   }
   agree_on_error(comm, std::move(message));
   return value;
+}
+
+// Runs `work` on every rank (writing outputs, which the root alone may do); if any rank threw,
+// every rank throws: AgreedUserError for a UserError, AgreedRunError for any other exception
+// but std::bad_alloc, which main reports on its own.
+template <class F>
+void agreed_run(Communicator& comm, F&& work) {
+  std::string message;
+  ErrorKind kind = ErrorKind::User;
+  try {
+    work();
+  } catch (const UserError& e) {
+    message = e.what();
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    message = e.what();
+    kind = ErrorKind::Run;
+  }
+  // An exception without a message still has to fail the agreement.
+  if (message.empty() && kind == ErrorKind::Run) message = "an output could not be written";
+  agree_on_error(comm, std::move(message), kind);
 }
 
 // Every rank contributes `mine`, of the same length on every rank; returns comm.size() times that
