@@ -133,11 +133,15 @@ int prepare(deltacast::Communicator& comm, int argc, char** argv, deltacast::Opt
   std::vector<std::filesystem::path>& created = *created_folders;
   ParseResult parsed;
   try {
-    // Parsing is the same on every rank; the output checks are rank 0's. A rank that failed
-    // alone (its own output check, say) is heard too: the lowest failing rank speaks for all.
+    // Parsing and reading the inputs (open_inputs) are the same on every rank; the output checks
+    // are rank 0's. A rank that failed alone (its own output check, say) is heard too: the lowest
+    // failing rank speaks for all.
     parsed = agreed(comm, [&] {
       ParseResult p = parse_options(argc, argv);
-      if (!p.exit_now) check_before_work(comm, p.options, &created);
+      if (!p.exit_now) {
+        open_inputs(p.options);
+        check_before_work(comm, p.options, &created);
+      }
       return p;
     });
   } catch (const AgreedUserError& e) {

@@ -20,24 +20,6 @@ namespace deltacast::detail {
 
 namespace {
 
-// --node: a named model, or a JSON file of costs (node_model.h).
-NodeModel parse_node_option(const std::string& text) {
-  if (std::optional<NodeModel> preset = preset_node_model(text)) return *preset;
-  const std::string accepted = "give host, i860 or a JSON file of seconds per operation";
-  std::string why;
-  const int fd = open_regular_file(text, &why);
-  if (fd < 0) {
-    throw UserError("--node " + quote_input(text) + " is not host, i860 or a readable file (" +
-                    why + "); " + accepted);
-  }
-  ::close(fd);
-  NodeModel m;
-  m.name = text;
-  m.measured = false;
-  m.costs = parse_node_costs(read_regular_file(text, "--node"), text);
-  return m;
-}
-
 using detail::counted;
 using detail::parse_float;
 using detail::parse_int;
@@ -184,24 +166,15 @@ void check_options(const CLI::App& app, const OptionTexts& t, Options& o) {
   }
   require(o.render.iso.shininess >= 1.0f && o.render.iso.shininess <= 10000.0f, "--shininess",
           str(o.render.iso.shininess), "give an exponent in [1, 10000]");
+  // A preset is built in; a file is read by open_inputs().
   if (find_tf_preset(o.tf_path) != nullptr) {
     o.render.tf = load_tf_preset(o.tf_path);
     o.tf_source = TfSource::Preset;
   } else if (!o.tf_path.empty()) {
-    struct stat st {};
-    if (::stat(o.tf_path.c_str(), &st) != 0) {
-      throw UserError("--tf " + o.tf_path + " is neither a preset nor a file: give one of " +
-                      tf_preset_names() + " or a transfer function file");
-    }
-    if (!S_ISREG(st.st_mode)) {
-      throw UserError("--tf " + o.tf_path + " is " + file_kind_name(st.st_mode) +
-                      ", not a regular file: give one of " + tf_preset_names() +
-                      " or a transfer function file");
-    }
-    o.render.tf = naming_option("--tf", [&] { return load_transfer_function(o.tf_path); });
     o.tf_source = TfSource::File;
   }
-  if (app.count("--opacity-unit") > 0) {
+  o.opacity_unit_given = app.count("--opacity-unit") > 0;
+  if (o.opacity_unit_given) {
     require(o.render.opacity_unit > 0.0f && std::isfinite(o.render.opacity_unit), "--opacity-unit",
             str(o.render.opacity_unit), "give a positive world distance");
   } else if (o.render.tf.unit_distance) {
@@ -286,34 +259,13 @@ void check_options(const CLI::App& app, const OptionTexts& t, Options& o) {
                         o.camera_path_file + ": the path gives every frame's camera");
       }
     }
-    o.camera_path =
-        naming_option("--camera-path", [&] { return load_camera_path(o.camera_path_file); });
-    for (int f = 0; f < o.frames; ++f) {
-      const CameraSpec c = camera_path_frame(*o.camera_path, f, o.frames, o.camera);
-      try {
-        (void)Camera(c);
-      } catch (const UserError& e) {
-        throw UserError("--camera-path " + o.camera_path_file + ": frame " + std::to_string(f) +
-                        " has no valid camera (eye " + str(c.eye) + ", look-at " + str(c.look_at) +
-                        ", up " + str(c.up) + "): " + e.what());
-      }
-    }
   }
-  if (!o.dump_local_dir.empty()) check_dump_folder(o.dump_local_dir);
-
-  // The camera and the sources file are checked here, on every rank alike, so that no rank meets
-  // them first in the middle of a frame, where it could only abort the job.
-  {
-    const CameraSpec camera = resolve_camera(o, o.grid);
-    try {
-      (void)Camera(camera);
-    } catch (const UserError& e) {
-      throw UserError(std::string(e.what()) + " (eye " + str(camera.eye) + ", look-at " +
-                      str(camera.look_at) + ", up " + str(camera.up) + ")");
-    }
+  // A named node model is built in; a file is read by open_inputs().
+  if (std::optional<NodeModel> preset = preset_node_model(t.node)) {
+    o.node = *preset;
+  } else {
+    o.node_file = t.node;
   }
-
-  o.node = parse_node_option(t.node);
   check_outputs(o);
 }
 

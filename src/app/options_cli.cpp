@@ -331,7 +331,7 @@ ParseResult parse_options(int argc, const char* const* argv) {
   o.machine.node_channel_bytes_per_s = t.node_mbps * 1e6;
   o.machine.receive_overhead_s = t.receive_us * 1e-6;
 
-  detail::resolve_volume(t, o);
+  detail::parse_raw_options(t, o);
   detail::check_options(app, t, o);
   return result;
 }

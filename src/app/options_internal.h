@@ -1,5 +1,6 @@
 // Internal to deltacast::app: the steps of parse_options() (options.h), shared by its files.
-// options_cli.cpp declares the options and parses argv; options_volume.cpp resolves the data;
+// options_cli.cpp declares the options and parses argv; options_volume.cpp takes the raw layout
+// and reads the files the options name (open_inputs);
 // options_check.cpp checks and converts what was given; options_output.cpp checks the outputs.
 #pragma once
 
@@ -32,12 +33,11 @@ struct OptionTexts {
 
 // Declares every option on app, bound to o and t, with the --help sections and examples.
 void add_options(CLI::App& app, Options& o, OptionTexts& t);
-// Opens the volume's header (--volume, the raw options, --sources): o.raw, o.grid, o.dims and
-// the volume's description.
-void resolve_volume(const OptionTexts& t, Options& o);
+// The raw file's layout (--dims, --type, --endian, --spacing, --header-skip): o.raw.
+void parse_raw_options(const OptionTexts& t, Options& o);
 // Checks and converts everything else, in the order the messages are given.
 void check_options(const CLI::App& app, const OptionTexts& t, Options& o);
-// --dump-local: that the folder can be created.
+// --dump-local: that the folder can be created (open_inputs).
 void check_dump_folder(const std::string& dir);
 // --output, --png and --report.
 void check_outputs(Options& o);

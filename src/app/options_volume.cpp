@@ -1,10 +1,19 @@
-// What of the options concerns the volume: the raw file's layout and the sources are read and the
-// header opened once while parsing; the checks against the rank count come later.
+// What of the options concerns the files they name: the raw file's layout is taken from the
+// command line while parsing; open_inputs() then reads the sources, the volume's header, a --tf
+// file, the --camera-path and a --node file, once; the checks against the rank count come later.
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <sstream>
 
 #include "deltacast/block_decomposition.h"
+#include "deltacast/camera.h"
 #include "deltacast/gaussian_field.h"
+#include "deltacast/input_file.h"
 #include "deltacast/options.h"
+#include "deltacast/quote.h"
+#include "deltacast/scene.h"
+#include "deltacast/tf_presets.h"
 #include "deltacast/volume_source.h"
 #include "deltacast/volume_spec.h"
 #include "options_internal.h"
@@ -14,32 +23,114 @@ namespace deltacast {
 
 namespace detail {
 
-void resolve_volume(const OptionTexts& t, Options& o) {
+void parse_raw_options(const OptionTexts& t, Options& o) {
   const bool raw_given = !t.raw_dims.empty() || !t.raw_type.empty() || !t.raw_endian.empty() ||
                          !t.raw_spacing.empty() || !t.raw_skip.empty();
-  if (raw_given) {
-    RawSpec raw;
-    if (!t.raw_dims.empty()) raw.dims = parse_raw_dims(t.raw_dims);
-    if (!t.raw_type.empty()) raw.type = parse_raw_type(t.raw_type);
-    if (!t.raw_endian.empty()) raw.byte_order = parse_raw_endian(t.raw_endian);
-    if (!t.raw_spacing.empty()) raw.spacing = parse_raw_spacing(t.raw_spacing);
-    if (!t.raw_skip.empty()) raw.header_skip_bytes = parse_raw_header_skip(t.raw_skip);
-    o.raw = raw;
-  }
-  if (!o.sources_path.empty() && names_gaussian_volume(o.volume)) {
-    (void)naming_option("--sources", [&] { return load_gaussian_sources(o.sources_path); });
-  }
-  {
-    // Opening reads only the header (and checks the file's size), so every rank can afford it.
-    const auto source = open_volume(o.volume, o.raw ? &*o.raw : nullptr, o.sources_path);
-    o.grid = source->grid();
-    o.dims = o.grid.dims;
-    o.volume_description = describe(source->description(), o.grid);
-    o.volume_data_path = source->description().path;
-  }
+  if (!raw_given) return;
+  RawSpec raw;
+  if (!t.raw_dims.empty()) raw.dims = parse_raw_dims(t.raw_dims);
+  if (!t.raw_type.empty()) raw.type = parse_raw_type(t.raw_type);
+  if (!t.raw_endian.empty()) raw.byte_order = parse_raw_endian(t.raw_endian);
+  if (!t.raw_spacing.empty()) raw.spacing = parse_raw_spacing(t.raw_spacing);
+  if (!t.raw_skip.empty()) raw.header_skip_bytes = parse_raw_header_skip(t.raw_skip);
+  o.raw = raw;
 }
 
 }  // namespace detail
+
+namespace {
+
+using detail::naming_option;
+using detail::str;
+
+// --node: a named model, or a JSON file of costs (node_model.h).
+NodeModel read_node_file(const std::string& text) {
+  const std::string accepted = "give host, i860 or a JSON file of seconds per operation";
+  std::string why;
+  const int fd = open_regular_file(text, &why);
+  if (fd < 0) {
+    throw UserError("--node " + quote_input(text) + " is not host, i860 or a readable file (" +
+                    why + "); " + accepted);
+  }
+  ::close(fd);
+  NodeModel m;
+  m.name = text;
+  m.measured = false;
+  m.costs = parse_node_costs(read_regular_file(text, "--node"), text);
+  return m;
+}
+
+// --sources and --volume: the volume opened, its header read (and the file's size checked),
+// which every rank can afford; build_scene reads each rank's block from it.
+void open_volume_of(Options& o) {
+  if (!o.sources_path.empty() && names_gaussian_volume(o.volume)) {
+    (void)naming_option("--sources", [&] { return load_gaussian_sources(o.sources_path); });
+  }
+  std::shared_ptr<const VolumeSource> source =
+      open_volume(o.volume, o.raw ? &*o.raw : nullptr, o.sources_path);
+  o.grid = source->grid();
+  o.dims = o.grid.dims;
+  o.volume_description = describe(source->description(), o.grid);
+  o.volume_data_path = source->description().path;
+  o.volume_source = std::move(source);
+}
+
+// --tf FILE: read, and its opacity unit taken unless --opacity-unit is given.
+void read_tf_file(Options& o) {
+  struct stat st {};
+  if (::stat(o.tf_path.c_str(), &st) != 0) {
+    throw UserError("--tf " + o.tf_path + " is neither a preset nor a file: give one of " +
+                    tf_preset_names() + " or a transfer function file");
+  }
+  if (!S_ISREG(st.st_mode)) {
+    throw UserError("--tf " + o.tf_path + " is " + file_kind_name(st.st_mode) +
+                    ", not a regular file: give one of " + tf_preset_names() +
+                    " or a transfer function file");
+  }
+  o.render.tf = naming_option("--tf", [&] { return load_transfer_function(o.tf_path); });
+  if (!o.opacity_unit_given && o.render.tf.unit_distance) {
+    o.render.opacity_unit = *o.render.tf.unit_distance;
+  }
+}
+
+// --camera-path: the keys read and every frame's camera checked.
+void read_camera_path(Options& o) {
+  o.camera_path =
+      naming_option("--camera-path", [&] { return load_camera_path(o.camera_path_file); });
+  for (int f = 0; f < o.frames; ++f) {
+    const CameraSpec c = camera_path_frame(*o.camera_path, f, o.frames, o.camera);
+    try {
+      (void)Camera(c);
+    } catch (const UserError& e) {
+      throw UserError("--camera-path " + o.camera_path_file + ": frame " + std::to_string(f) +
+                      " has no valid camera (eye " + str(c.eye) + ", look-at " + str(c.look_at) +
+                      ", up " + str(c.up) + "): " + e.what());
+    }
+  }
+}
+
+// The start camera with its defaults for this volume: checked here, on every rank alike, so that
+// no rank meets a bad one first in the middle of a frame, where it could only abort the job.
+void check_start_camera(const Options& o) {
+  const CameraSpec camera = resolve_camera(o, o.grid);
+  try {
+    (void)Camera(camera);
+  } catch (const UserError& e) {
+    throw UserError(std::string(e.what()) + " (eye " + str(camera.eye) + ", look-at " +
+                    str(camera.look_at) + ", up " + str(camera.up) + ")");
+  }
+}
+
+}  // namespace
+
+void open_inputs(Options& o) {
+  open_volume_of(o);
+  if (o.tf_source == TfSource::File) read_tf_file(o);
+  if (!o.camera_path_file.empty()) read_camera_path(o);
+  if (!o.dump_local_dir.empty()) detail::check_dump_folder(o.dump_local_dir);
+  check_start_camera(o);
+  if (o.node_file) o.node = read_node_file(*o.node_file);
+}
 
 using detail::counted;
 

@@ -87,10 +87,11 @@ int main(int argc, char** argv) {
   }
   try {
     const ToolArgs args = parse_tool_args(argc, argv);
-    const ParseResult parsed =
+    ParseResult parsed =
         parse_options(static_cast<int>(args.deltacast_argv.size()), args.deltacast_argv.data());
     if (parsed.exit_now) throw UserError("give deltacast's run options, not --help or --version");
-    const Options& o = parsed.options;
+    Options& o = parsed.options;
+    open_inputs(o);  // the volume's size, for the checks against the rank count
     validate_for_ranks(o, args.ranks);
     const MeshShape shape = parse_mesh_shape(o.mesh_text, args.ranks, o.topology);
     const SimgridTorus torus =

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "deltacast/check.h"
 #include "deltacast/collective.h"
 #include "deltacast/gaussian_field.h"
 #include "deltacast/volume_spec.h"
@@ -45,10 +46,10 @@ RankScene build_scene(const Options& options, int rank, int ranks) {
                              options.blocks.value_or(default_block_counts(s.grid.dims, ranks)));
   s.owned = s.blocks.owned(rank);
   if (!options.redistribution_only) {
-    const auto source =
-        open_volume(options.volume, options.raw ? &*options.raw : nullptr, options.sources_path);
+    // The volume open_inputs() opened: its header is read once per run.
+    DELTACAST_CHECK(options.volume_source != nullptr);
     const Box3i stored = s.blocks.stored(rank, ghost_voxels(options.render));
-    s.voxels = VoxelBlock(s.grid, stored, source->read_box(stored));
+    s.voxels = VoxelBlock(s.grid, stored, options.volume_source->read_box(stored));
     s.values = value_range(s.voxels.values());
     s.octree = MinMaxOctree(s.voxels);
   }

@@ -1,5 +1,5 @@
-// parse_options, validate_for_ranks and frame_path: where each value lands, and that every bad
-// value is refused with one line naming the option and the value.
+// parse_options, open_inputs, validate_for_ranks and frame_path: where each value lands, and that
+// every bad value is refused with one line naming the option and the value.
 #include "deltacast/options.h"
 
 #include <gtest/gtest.h>
@@ -23,7 +23,9 @@ namespace fs = std::filesystem;
 ParseResult parse(const std::vector<std::string>& args) {
   std::vector<const char*> argv{"deltacast"};
   for (const std::string& a : args) argv.push_back(a.c_str());
-  return parse_options(static_cast<int>(argv.size()), argv.data());
+  ParseResult r = parse_options(static_cast<int>(argv.size()), argv.data());
+  if (!r.exit_now) open_inputs(r.options);
+  return r;
 }
 
 Options parse_ok(const std::vector<std::string>& args) {
@@ -262,6 +264,34 @@ TEST(ParseOptions, DumpLocal) {
   expect_mentions(error_of({"--dump-local", blocker}), {"--dump-local", "blocker", "not a folder"});
   expect_mentions(error_of({"--dump-local", blocker + "/dump"}),
                   {"--dump-local", "blocker", "cannot create"});
+}
+
+// parse_options reads no file: every file an option names is read by open_inputs, which refuses
+// a missing one naming its option, the sources and the volume first.
+TEST(ParseOptions, ParsingOpensNoFile) {
+  const TempDir dir;
+  const std::vector<std::string> args{
+      "--volume", dir.file("gone.nrrd"), "--mode",        "dvr",
+      "--tf",     dir.file("gone.tf"),   "--camera-path", dir.file("gone.path"),
+      "--node",   dir.file("gone.json"), "--dump-local",  dir.file("gone/dump")};
+  std::vector<const char*> argv{"deltacast"};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  ParseResult parsed = parse_options(static_cast<int>(argv.size()), argv.data());
+  Options& o = parsed.options;
+  EXPECT_EQ(o.volume_source, nullptr);
+  EXPECT_FALSE(o.camera_path.has_value());
+  EXPECT_TRUE(o.node.measured);  // the file is not read yet
+  try {
+    open_inputs(o);
+    ADD_FAILURE() << "open_inputs accepted a missing volume";
+  } catch (const UserError& e) {
+    expect_mentions(e.what(), {"gone.nrrd", "cannot open"});
+  }
+  // Once open, the volume is kept for build_scene and its header describes it.
+  Options gaussian = parse_ok({"--volume", "gaussian:12x10x8"});
+  ASSERT_NE(gaussian.volume_source, nullptr);
+  EXPECT_EQ(gaussian.volume_source->grid().dims, glm::ivec3(12, 10, 8));
+  EXPECT_EQ(gaussian.dims, glm::ivec3(12, 10, 8));
 }
 
 TEST(ParseOptions, SourcesFile) {

@@ -6,12 +6,12 @@
 //   argument stands for the folder the files are written to;
 //   then, for each file, a line "--- NAME" (NAME of up to 32 characters a-z 0-9 . _ -) and the
 //   file's bytes up to the next such line (the newline before it not included).
-// The options are parsed (parse_options), checked for 4 ranks and then for the 1 rank that runs
-// here (validate_for_ranks), and against the outputs (check_output_paths, which touches no file). A
-// run of at most 24^3 voxels and 48x48 pixels is then set up and renders its first frame on one
-// rank (the volume read, the transfer function fitted to the data, the step table, the camera),
-// single-threaded and without the network hold. Every refusal must be a UserError; every rendered
-// pixel must be finite.
+// The options are parsed (parse_options), their files read (open_inputs), checked for 4 ranks and
+// then for the 1 rank that runs here (validate_for_ranks), and against the outputs
+// (check_output_paths, which touches no file). A run of at most 24^3 voxels and 48x48 pixels is
+// then set up and renders its first frame on one rank (the volume read, the transfer function
+// fitted to the data, the step table, the camera), single-threaded and without the network hold.
+// Every refusal must be a UserError; every rendered pixel must be finite.
 //
 // The replay build also checks the corpus's names: valid_* inputs must get through to the end
 // (parsed, checked and, when small enough, rendered), bad_* inputs must be refused.
@@ -133,6 +133,7 @@ bool run(const std::vector<std::string>& args) {
     ParseResult parsed = parse_options(static_cast<int>(argv.size()), argv.data());
     if (parsed.exit_now) return true;
     Options& o = parsed.options;
+    open_inputs(o);
     try {
       validate_for_ranks(o, 4);  // the checks that depend on the ranks, exercised at 4 as well
     } catch (const UserError&) {

@@ -29,7 +29,9 @@ namespace fs = std::filesystem;
 Options options_of(const std::vector<std::string>& args) {
   std::vector<const char*> argv{"deltacast"};
   for (const std::string& a : args) argv.push_back(a.c_str());
-  return parse_options(static_cast<int>(argv.size()), argv.data()).options;
+  Options o = parse_options(static_cast<int>(argv.size()), argv.data()).options;
+  open_inputs(o);
+  return o;
 }
 
 std::string attribute(const Attributes& attributes, const std::string& key) {

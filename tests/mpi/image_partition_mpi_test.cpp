@@ -28,7 +28,9 @@ Options options_of(std::vector<std::string> args) {
   std::vector<const char*> argv{"deltacast"};
   args.insert(args.end(), {"--image", "64x56", "--region", "8", "--art", "1", "--no-output"});
   for (const std::string& a : args) argv.push_back(a.c_str());
-  return parse_options(static_cast<int>(argv.size()), argv.data()).options;
+  Options o = parse_options(static_cast<int>(argv.size()), argv.data()).options;
+  open_inputs(o);
+  return o;
 }
 
 float max_difference(const Image& a, const Image& b) {

@@ -19,7 +19,9 @@ namespace {
 Options options_of(std::vector<std::string> args) {
   std::vector<const char*> argv{"deltacast"};
   for (const std::string& a : args) argv.push_back(a.c_str());
-  return parse_options(static_cast<int>(argv.size()), argv.data()).options;
+  Options o = parse_options(static_cast<int>(argv.size()), argv.data()).options;
+  open_inputs(o);
+  return o;
 }
 
 class VirtualNetwork : public ::testing::TestWithParam<const char*> {};

@@ -47,7 +47,9 @@ Options options_of(const std::vector<std::string>& args) {
   std::vector<const char*> argv{"deltacast"};
   for (const std::string& a : args) argv.push_back(a.c_str());
   argv.push_back("--no-output");
-  return parse_options(static_cast<int>(argv.size()), argv.data()).options;
+  Options o = parse_options(static_cast<int>(argv.size()), argv.data()).options;
+  open_inputs(o);
+  return o;
 }
 
 // Max abs channel difference, and where it is.

@@ -1,11 +1,13 @@
 // Everything a user can say on the command line, parsed and checked.
 //
-// parse_options() is a pure function of argv: every rank parses the same arguments and so reaches
-// the same verdict, and a UserError needs no communication to be agreed on. Checks that need the
-// rank count (--blocks against N, more ranks than voxels) are made by validate_for_ranks().
+// parse_options() is a pure function of argv (it opens no file): every rank parses the same
+// arguments and so reaches the same verdict, and a UserError needs no communication to be agreed
+// on. open_inputs() then reads the files the options name, once; checks that need the rank count
+// (--blocks against N, more ranks than voxels) are made by validate_for_ranks().
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +25,7 @@
 #include "deltacast/ray_caster.h"
 #include "deltacast/regions.h"
 #include "deltacast/swap_composite.h"
+#include "deltacast/volume_source.h"
 
 namespace deltacast {
 
@@ -53,10 +56,14 @@ struct Options {
   std::string volume = "gaussian:128";
   std::optional<RawSpec> raw;  // --dims/--type/--endian/--spacing/--header-skip, for FILE.raw
   std::string sources_path;    // empty: the built-in sources
-  GridInfo grid = unit_cube_grid(glm::ivec3(128));  // from the volume's spec or file header
-  glm::ivec3 dims{128};                             // grid.dims
-  std::string volume_description;                   // one line: file, type, dims, spacing
-  std::string volume_data_path;  // the file the samples are read from (a detached NRRD's data)
+  // From the volume's header, read by open_inputs():
+  GridInfo grid = unit_cube_grid(glm::ivec3(128));
+  glm::ivec3 dims{128};            // grid.dims
+  std::string volume_description;  // one line: file, type, dims, spacing
+  std::string volume_data_path;    // the file the samples are read from (a detached NRRD's data)
+  // The volume opened (its header read) by open_inputs(); build_scene reads each rank's block
+  // from it. Null before open_inputs().
+  std::shared_ptr<const VolumeSource> volume_source;
   // The transfer function's control-point values mapped onto [lo, hi]; for file volumes without
   // --tf-range the built-in function or a preset is fitted to the data's range (a --tf file is
   // used as written).
@@ -70,11 +77,12 @@ struct Options {
   int frames = 1;
   float orbit_deg = 0.0f;
   std::string camera_path_file;           // --camera-path: keys instead of eye/look-at/orbit
-  std::optional<CameraPath> camera_path;  // parsed, every frame's camera checked
+  std::optional<CameraPath> camera_path;  // read by open_inputs(), every frame's camera checked
   // Rendering
   RenderSettings render;
-  std::string tf_path;  // --tf as given: a preset name or a file
+  std::string tf_path;  // --tf as given: a preset name or a file (read by open_inputs())
   TfSource tf_source = TfSource::BuiltIn;
+  bool opacity_unit_given = false;  // else a --tf file's own unit is taken
   // Redistribution
   int region_px = 0;  // --region: a side in pixels; 0 = auto (region_side_px)
   Assignment assignment = Assignment::Random;
@@ -95,6 +103,7 @@ struct Options {
   // What prices each rank's render and composite phases (--node): host thread CPU time, or the
   // phases' counts times a node's costs (node_model.h).
   NodeModel node;
+  std::optional<std::string> node_file;  // --node FILE, read into `node` by open_inputs()
   // Hold each exchange (redistribution and gather) until the routed mesh model's time for the
   // bytes it moved has passed, so that wall time shows a Delta-like network.
   bool emulate_network = false;
@@ -122,7 +131,14 @@ struct ParseResult {
 // Throws UserError with one line for unknown options and bad values.
 ParseResult parse_options(int argc, const char* const* argv);
 
-// Checks that depend on the number of ranks; throws UserError.
+// Reads what the options name, once, on every rank alike, after parse_options(): the --sources,
+// the volume's header (grid, dims, volume_description, volume_data_path, volume_source), a --tf
+// file, the --camera-path (every frame's camera checked) and a --node file; checks that the
+// --dump-local folder can be made and that the start camera is valid for the volume. Throws
+// UserError.
+void open_inputs(Options& options);
+
+// Checks that depend on the number of ranks (after open_inputs); throws UserError.
 void validate_for_ranks(const Options& options, int ranks);
 
 // The compositing regions' side for a run of `ranks` ranks: --region as given, or with auto

@@ -31,7 +31,8 @@ struct RankScene {
   ValueRange values;    // of the voxels this rank read
 };
 
-// Generates (analytic volumes) or reads (files) only this rank's block and its ghost voxels.
+// Generates (analytic volumes) or reads (files) only this rank's block and its ghost voxels, from
+// options.volume_source (open_inputs; the volume is not opened again).
 // Throws UserError for bad data (a NaN, a truncated stream), which only some ranks may meet.
 RankScene build_scene(const Options& options, int rank, int ranks);
 
