@@ -24,6 +24,7 @@ deltacast_add_library(app
     memory_budget.cpp
     output_file.cpp
     output_paths.cpp
+    options_bind.cpp
     options_check.cpp
     options_cli.cpp
     options_output.cpp

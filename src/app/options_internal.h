@@ -1,7 +1,7 @@
 // Internal to deltacast::app: the steps of parse_options() (options.h), shared by its files.
-// options_cli.cpp declares the options and parses argv; options_volume.cpp takes the raw layout
-// and reads the files the options name (open_inputs);
-// options_check.cpp checks and converts what was given; options_output.cpp checks the outputs.
+// options_cli.cpp parses argv and makes --help; options_bind.cpp declares the options, bound to
+// their typed fields; options_check.cpp checks them against each other; options_output.cpp checks
+// the outputs; options_volume.cpp reads the files the options name (open_inputs).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -16,27 +16,10 @@
 
 namespace deltacast::detail {
 
-// The options taken as text (the enums are bound to their fields, options_cli.cpp) (or as a unit
-// other than the one Options keeps), as given on the command line, before they are checked and
-// converted into Options.
-struct OptionTexts {
-  std::string eye, look_at, up = "0,1,0", blocks, image = "256x256", topology = "mesh";
-  std::string surface_colour = "0.95,0.80,0.55";
-  float ortho = 0.0f;
-  std::string art = "0.98";
-  std::string raw_dims, raw_type, raw_endian, raw_spacing, raw_skip, tf_range;
-  std::string region = "auto", seed, composite = "direct", cache = "0";
-  // The modelled machine in MB/s and microseconds (Options keeps bytes/s and seconds).
-  double link_mbps = 0, hop_us = 0, overhead_us = 0, node_mbps = 0, receive_us = 0;
-  std::string node = "host";
-};
-
-// Declares every option on app, bound to o and t, with the --help sections and examples.
-void add_options(CLI::App& app, Options& o, OptionTexts& t);
-// The raw file's layout (--dims, --type, --endian, --spacing, --header-skip): o.raw.
-void parse_raw_options(const OptionTexts& t, Options& o);
-// Checks and converts everything else, in the order the messages are given.
-void check_options(const CLI::App& app, const OptionTexts& t, Options& o);
+// Declares every option on app, each bound to its typed field of o (options_bind.cpp).
+void add_options(CLI::App& app, Options& o);
+// The checks of options against each other after the parse, in the order the messages are given.
+void check_options(const CLI::App& app, Options& o);
 // --dump-local: that the folder can be created (open_inputs).
 void check_dump_folder(const std::string& dir);
 // --output, --png and --report.
@@ -71,6 +54,42 @@ auto naming_option(const std::string& option, F&& parse) {
     if (what.rfind(option, 0) == 0) throw;
     throw UserError(option + ": " + what);
   }
+}
+
+// Binds `name` to a T that CLI11 converts (with its own message for text that is not a T), checked
+// by ok() as the command line is read and refused with require()'s line, then given to store().
+template <class T, class Ok, class Store>
+CLI::Option* add_checked_store(CLI::App& app, const std::string& name, Ok ok,
+                               const std::string& accepted, Store store, const std::string& help) {
+  return app.add_option_function<T>(
+      name,
+      [ok, store, name, accepted](const T& value) {
+        require(ok(value), name, str(value), accepted);
+        store(value);
+      },
+      help);
+}
+
+// The same, stored in `field`.
+template <class T, class Ok>
+CLI::Option* add_checked_option(CLI::App& app, const std::string& name, T& field, Ok ok,
+                                const std::string& accepted, const std::string& help) {
+  return add_checked_store<T>(
+      app, name, ok, accepted, [&field](const T& value) { field = value; }, help);
+}
+
+// Binds an option to its enum field through the enum's table (enum_names.h): the name given is
+// parsed without regard to case as the command line is read, an unknown one refused with the
+// table's message, and --help shows the field's default by name.
+template <class E, std::size_t N>
+CLI::Option* add_enum_option(CLI::App& app, const std::string& name, E& field,
+                             const EnumTable<E, N>& table, const std::string& help) {
+  CLI::Option* option = app.add_option_function<std::string>(
+      name,
+      [&field, &table, name](const std::string& text) { field = parse_enum(table, text, name); },
+      help);
+  option->default_str(std::string(name_of(table, field)));
+  return option;
 }
 
 }  // namespace deltacast::detail

@@ -1,6 +1,6 @@
-// What of the options concerns the files they name: the raw file's layout is taken from the
-// command line while parsing; open_inputs() then reads the sources, the volume's header, a --tf
-// file, the --camera-path and a --node file, once; the checks against the rank count come later.
+// What of the options concerns the files they name: open_inputs() reads the sources, the volume's
+// header, a --tf file, the --camera-path and a --node file, once, after parsing; then the checks
+// against the rank count.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -20,23 +20,6 @@
 #include "text_parse.h"
 
 namespace deltacast {
-
-namespace detail {
-
-void parse_raw_options(const OptionTexts& t, Options& o) {
-  const bool raw_given = !t.raw_dims.empty() || !t.raw_type.empty() || !t.raw_endian.empty() ||
-                         !t.raw_spacing.empty() || !t.raw_skip.empty();
-  if (!raw_given) return;
-  RawSpec raw;
-  if (!t.raw_dims.empty()) raw.dims = parse_raw_dims(t.raw_dims);
-  if (!t.raw_type.empty()) raw.type = parse_raw_type(t.raw_type);
-  if (!t.raw_endian.empty()) raw.byte_order = parse_raw_endian(t.raw_endian);
-  if (!t.raw_spacing.empty()) raw.spacing = parse_raw_spacing(t.raw_spacing);
-  if (!t.raw_skip.empty()) raw.header_skip_bytes = parse_raw_header_skip(t.raw_skip);
-  o.raw = raw;
-}
-
-}  // namespace detail
 
 namespace {
 

@@ -479,8 +479,10 @@ TEST(ParseOptions, HelpListsEveryOption) {
       EXPECT_NE(r.message.find(option), std::string::npos) << option << " missing from --help";
     }
   }
-  // --help wins even over a bad value elsewhere on the line.
+  // --help wins even over a bad value elsewhere on the line, before or after it.
   EXPECT_TRUE(parse({"--help", "--region", "0"}).exit_now);
+  EXPECT_TRUE(parse({"--threads", "0", "--help"}).exit_now);
+  EXPECT_TRUE(parse({"--mode", "mip", "-h"}).exit_now);
 }
 
 TEST(ParseOptions, Version) {
@@ -488,6 +490,9 @@ TEST(ParseOptions, Version) {
   EXPECT_TRUE(r.exit_now);
   EXPECT_EQ(r.message, "deltacast " DELTACAST_VERSION);
   EXPECT_NE(std::string(DELTACAST_VERSION), "");
+  const ParseResult over_bad_value = parse({"--step", "9", "--version"});
+  EXPECT_TRUE(over_bad_value.exit_now);
+  EXPECT_EQ(over_bad_value.message, "deltacast " DELTACAST_VERSION);
 }
 
 TEST(ParseOptionsErrors, UnknownOptionsAndMissingValues) {
