@@ -208,41 +208,42 @@ std::uint64_t swap_round_bytes(const Options& o, int ranks, std::uint64_t own_px
   return std::max(worst, held * (kRgbaBytes + wire));
 }
 
-}  // namespace
+// The bytes of block `b` with its ghosts and its octree.
+std::uint64_t block_bytes(const Options& o, const BlockGrid& blocks, int b) {
+  return static_cast<std::uint64_t>(
+      static_cast<double>(blocks.stored(b, ghost_voxels(o.render)).count()) *
+      (sizeof(float) + kOctreeBytesPerVoxel));
+}
 
-MemoryNeed estimate_rank_memory(const Options& o, int rank, int ranks) {
-  MemoryNeed need;
-  const BlockGrid blocks =
-      make_block_grid(o.grid.dims, o.blocks.value_or(default_block_counts(o.grid.dims, ranks)));
-  if (!o.redistribution_only) {
-    const auto stored = static_cast<double>(blocks.stored(rank, ghost_voxels(o.render)).count());
-    need.block_bytes = static_cast<std::uint64_t>(stored * (sizeof(float) + kOctreeBytesPerVoxel));
-  }
-  // The largest local rectangle of this rank, and of all ranks' rectangles together (what the
-  // owners receive, spread over them by the region assignment), over the run's cameras.
+// The most the run's sampled cameras ask of one rank.
+struct CameraNeeds {
+  // The largest local rectangle of this rank, of all ranks' rectangles together (what the owners
+  // receive, spread over them by the region assignment) and of any one rank.
+  std::uint64_t own_px = 0, all_px = 0, max_px = 0;
+  // --algorithm image: the bricks this rank's tiles may need at once (each with its octree), of
+  // the bricks any sampled camera needs, and the tiles' fragments, by the conservative rectangles.
+  std::uint64_t bricks_bytes = 0, ever_bytes = 0, fragments_px = 0;
+};
+
+// --algorithm image: the screen tiles of `rank`.
+std::vector<Rect> rank_tiles(const Options& o, const CameraSpec& start, int rank, int ranks) {
+  const RegionGrid regions =
+      make_region_grid(start.width_px, start.height_px, region_side_px(o, ranks));
+  const std::vector<int> owner = assign_regions(regions, ranks, o.assignment, o.seed);
+  std::vector<Rect> tiles;
+  for (const int region : regions_of(owner, rank)) tiles.push_back(regions.rect(region));
+  return tiles;
+}
+
+CameraNeeds sample_cameras(const Options& o, const BlockGrid& blocks, int rank, int ranks) {
+  CameraNeeds need;
   const CameraSpec start = resolve_camera(o, o.grid);
   const int cameras = std::min(o.frames, kCamerasSampled);
-  std::uint64_t own_px = 0, all_px = 0, max_px = 0;
-  // --algorithm image: the bricks this rank's tiles may need at once (each with its octree) and
-  // their fragments, by the conservative rectangles, largest over the same cameras.
   const bool image = o.algorithm == Algorithm::Image;
-  std::vector<Rect> tiles;
-  std::uint64_t tiles_px = 0, bricks_bytes = 0, fragments_px = 0;
+  const std::vector<Rect> tiles = image ? rank_tiles(o, start, rank, ranks) : std::vector<Rect>{};
+  std::uint64_t tiles_px = 0;
+  for (const Rect& t : tiles) tiles_px += u64(t.area());
   std::vector<bool> ever(static_cast<std::size_t>(ranks), false);  // needed by a sampled camera
-  const auto brick_bytes = [&](int b) {
-    return static_cast<std::uint64_t>(
-        static_cast<double>(blocks.stored(b, ghost_voxels(o.render)).count()) *
-        (sizeof(float) + kOctreeBytesPerVoxel));
-  };
-  if (image) {
-    const RegionGrid regions =
-        make_region_grid(start.width_px, start.height_px, region_side_px(o, ranks));
-    const std::vector<int> owner = assign_regions(regions, ranks, o.assignment, o.seed);
-    for (const int region : regions_of(owner, rank)) {
-      tiles.push_back(regions.rect(region));
-      tiles_px += u64(tiles.back().area());
-    }
-  }
   for (int i = 0; i < cameras; ++i) {
     const int frame =
         cameras == o.frames
@@ -260,50 +261,67 @@ MemoryNeed estimate_rank_memory(const Options& o, int rank, int ranks) {
       const std::uint64_t px =
           u64(camera.bounding_rect(owned_world_box(o.grid, blocks.owned(b))).area());
       sum += px;
-      max_px = std::max(max_px, px);
-      if (b == rank) own_px = std::max(own_px, px);
+      need.max_px = std::max(need.max_px, px);
+      if (b == rank) need.own_px = std::max(need.own_px, px);
     }
-    all_px = std::max(all_px, sum);
+    need.all_px = std::max(need.all_px, sum);
     if (image) {
       const std::vector<int> bricks = bricks_by_rect(camera, o.grid, blocks, tiles);
       std::uint64_t bytes = 0;
       for (const int b : bricks) {
-        if (b != rank) bytes += brick_bytes(b);
+        if (b != rank) bytes += block_bytes(o, blocks, b);
         ever[static_cast<std::size_t>(b)] = b != rank;
       }
-      bricks_bytes = std::max(bricks_bytes, bytes);
-      fragments_px = std::max(fragments_px, tiles_px * bricks.size());
+      need.bricks_bytes = std::max(need.bricks_bytes, bytes);
+      need.fragments_px = std::max(need.fragments_px, tiles_px * bricks.size());
     }
   }
-  if (image) {
-    // The frame's bricks and those the cache keeps from earlier frames, which are bricks some
-    // frame needed.
-    std::uint64_t ever_bytes = 0;
-    for (int b = 0; b < ranks; ++b) {
-      if (ever[static_cast<std::size_t>(b)]) ever_bytes += brick_bytes(b);
-    }
-    need.block_bytes += std::min(bricks_bytes + o.cache_bytes, ever_bytes);
+  for (int b = 0; b < ranks; ++b) {
+    if (ever[static_cast<std::size_t>(b)]) need.ever_bytes += block_bytes(o, blocks, b);
   }
+  return need;
+}
+
+// The images, fragments and messages of one rank's frame at its largest.
+std::uint64_t frame_image_bytes(const Options& o, const CameraNeeds& c, int rank, int ranks) {
   const std::uint64_t screen_px = u64(std::int64_t{o.camera.width_px} * o.camera.height_px);
   const std::uint64_t wire = wire_pixel_bytes(o.wire_format);
-  const std::uint64_t received_px = all_px / static_cast<std::uint64_t>(ranks);
+  const std::uint64_t received_px = c.all_px / static_cast<std::uint64_t>(ranks);
   std::uint64_t images = 0;
   if (o.composite.scheme == CompositeScheme::Direct) {
-    images = own_px * (kRgbaBytes + kMaskBytesPx + wire) +                // render and pack
+    images = c.own_px * (kRgbaBytes + kMaskBytesPx + wire) +              // render and pack
              received_px * (receive_px_bytes(o) + kRgbaBytes) +           // receive and decode
              screen_px / static_cast<std::uint64_t>(ranks) * kRgbaBytes;  // composite
   } else {
-    images = own_px * (kRgbaBytes + kMaskBytesPx) +
-             swap_round_bytes(o, ranks, own_px, max_px, screen_px);
+    images = c.own_px * (kRgbaBytes + kMaskBytesPx) +
+             swap_round_bytes(o, ranks, c.own_px, c.max_px, screen_px);
   }
-  if (!o.dump_local_dir.empty()) images += own_px * 8;              // the local EXR's half copy
-  if (image) images += fragments_px * (kRgbaBytes + kMaskBytesPx);  // the tiles' fragments
+  if (!o.dump_local_dir.empty()) images += c.own_px * 8;  // the local EXR's half copy
+  if (o.algorithm == Algorithm::Image) {
+    images += c.fragments_px * (kRgbaBytes + kMaskBytesPx);  // the tiles' fragments
+  }
   if (rank == kRoot && !o.redistribution_only) {
     images += screen_px * (kRgbaBytes + receive_px_bytes(o));  // the frame and its wire buffer
     if (!o.no_output && o.exr_type == ExrPixelType::Half) images += screen_px * 8;
     if (!o.no_output && !o.png.empty()) images += screen_px * 3;
   }
-  need.image_bytes = images;
+  return images;
+}
+
+}  // namespace
+
+MemoryNeed estimate_rank_memory(const Options& o, int rank, int ranks) {
+  MemoryNeed need;
+  const BlockGrid blocks =
+      make_block_grid(o.grid.dims, o.blocks.value_or(default_block_counts(o.grid.dims, ranks)));
+  if (!o.redistribution_only) need.block_bytes = block_bytes(o, blocks, rank);
+  const CameraNeeds cameras = sample_cameras(o, blocks, rank, ranks);
+  if (o.algorithm == Algorithm::Image) {
+    // The frame's bricks and those the cache keeps from earlier frames, which are bricks some
+    // frame needed.
+    need.block_bytes += std::min(cameras.bricks_bytes + o.cache_bytes, cameras.ever_bytes);
+  }
+  need.image_bytes = frame_image_bytes(o, cameras, rank, ranks);
   return need;
 }
 

@@ -103,7 +103,16 @@ std::vector<NamedPath> input_files(const Options& o) {
   return in;
 }
 
-void check_output_paths(const Options& o, int ranks) {
+namespace {
+
+[[noreturn]] void refuse_non_regular(const Output& out, const struct stat& st) {
+  throw UserError(out.option + " " + out.path + " exists and is " + file_kind_name(st.st_mode) +
+                  ": deltacast only replaces regular files, whole, and never writes through "
+                  "links or into devices; give another name");
+}
+
+// The run's image files (every frame's) and report.
+std::vector<Output> outputs_of(const Options& o) {
   std::vector<Output> outputs;
   const bool images = !o.no_output && !o.redistribution_only;
   const auto add_frames = [&](const char* option, const std::string& pattern) {
@@ -117,20 +126,26 @@ void check_output_paths(const Options& o, int ranks) {
   if (images) add_frames("--output", o.output);
   if (images && !o.png.empty()) add_frames("--png", o.png);
   if (!o.report_path.empty()) outputs.push_back({"--report", o.report_path});
+  return outputs;
+}
 
-  std::map<FileId, std::string> inputs;  // what names each input
+// The inputs that exist, by file identity, each with what names it.
+std::map<FileId, std::string> input_ids(const Options& o) {
+  std::map<FileId, std::string> inputs;
   for (const NamedPath& in : input_files(o)) {
     struct stat st {};
     if (::stat(in.path.c_str(), &st) == 0) {
       inputs.emplace(FileId{st.st_dev, st.st_ino}, in.option + " " + in.path);
     }
   }
-  const auto refuse_non_regular = [](const Output& out, const struct stat& st) {
-    throw UserError(out.option + " " + out.path + " exists and is " + file_kind_name(st.st_mode) +
-                    ": deltacast only replaces regular files, whole, and never writes through "
-                    "links or into devices; give another name");
-  };
+  return inputs;
+}
 
+// Each output against the file system, the inputs and the other outputs; returns the outputs by
+// normalised path.
+std::map<std::string, std::string> check_outputs_apart(
+    const Options& o, const std::vector<Output>& outputs,
+    const std::map<FileId, std::string>& inputs) {
   std::map<std::string, std::string> by_path;  // normalised path -> which output
   std::map<FileId, std::string> by_id;
   // Per folder (the frames of a pattern share one): its NAME_MAX and normalised path.
@@ -167,10 +182,14 @@ void check_output_paths(const Options& o, int ranks) {
         refuse_existing(out, "another " + out.option.substr(0, out.option.find(' ')));
     }
   }
+  return by_path;
+}
 
-  if (o.dump_local_dir.empty()) return;
-  // Every rank writes frame.NNNN.rank.RRRR.exr there: refuse other outputs and inputs under
-  // those names, and those names taken by anything but regular files.
+// Every rank writes frame.NNNN.rank.RRRR.exr in --dump-local: refuse other outputs and inputs
+// under those names, and those names taken by anything but regular files.
+void check_dump_names(const Options& o, int ranks,
+                      const std::map<std::string, std::string>& by_path,
+                      const std::map<FileId, std::string>& inputs) {
   const std::string dump = normalised((fs::path(o.dump_local_dir) / "x").string());
   const std::string dump_dir = fs::path(dump).parent_path().string();
   const auto in_dump = [&](const std::string& normalised_path) {
@@ -204,6 +223,14 @@ void check_output_paths(const Options& o, int ranks) {
     }
     if (!o.overwrite) refuse_existing(out, "another --dump-local folder");
   }
+}
+
+}  // namespace
+
+void check_output_paths(const Options& o, int ranks) {
+  const std::map<FileId, std::string> inputs = input_ids(o);
+  const std::map<std::string, std::string> by_path = check_outputs_apart(o, outputs_of(o), inputs);
+  if (!o.dump_local_dir.empty()) check_dump_names(o, ranks, by_path, inputs);
 }
 
 std::string outputs_written(const Options& o) {

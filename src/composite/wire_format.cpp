@@ -218,90 +218,122 @@ std::size_t append_fragment(std::vector<std::byte>& out, int block, int region, 
   return out.size() - start;
 }
 
+namespace {
+
+// A fragment's header, checked, and what it says.
+struct FragmentHead {
+  Header h;
+  Rect rect;
+  WirePixelFormat format;
+  bool sparse;
+};
+
+FragmentHead read_head(std::span<const std::byte> bytes, std::size_t offset,
+                       WirePixelFormat expected) {
+  if (bytes.size() - offset < kFragmentHeaderBytes) corrupt(offset, "message ends inside a header");
+  Header h;
+  std::memcpy(&h, bytes.data() + offset, sizeof h);
+  if (h.magic != kFragmentMagic) corrupt(offset, "bad magic " + std::to_string(h.magic));
+  if (h.version != kFragmentVersion) {
+    corrupt(offset, "version " + std::to_string(h.version) + ", expected " +
+                        std::to_string(kFragmentVersion));
+  }
+  const bool sparse = (h.format & kSparseFormatBit) != 0;
+  const auto code = static_cast<std::uint8_t>(h.format & ~kSparseFormatBit);
+  if (!known_format(code)) corrupt(offset, "unknown pixel format " + std::to_string(h.format));
+  const auto format = static_cast<WirePixelFormat>(code);
+  if (format != expected) {
+    corrupt(offset, "pixel format " + std::string(to_string(format)) + ", expected " +
+                        std::string(to_string(expected)));
+  }
+  if (h.region < 0) corrupt(offset, "negative region " + std::to_string(h.region));
+  // In 64 bits: a corrupt rect must not overflow Rect::width() before it is rejected.
+  const std::int64_t width = std::int64_t{h.x1} - h.x0, height = std::int64_t{h.y1} - h.y0;
+  if (width <= 0 || height <= 0 || width > INT32_MAX || height > INT32_MAX) {
+    corrupt(offset, "empty or oversized rect");
+  }
+  if (width * height != std::int64_t{h.pixel_count}) {
+    corrupt(offset, "pixel count " + std::to_string(h.pixel_count) + " does not match the rect");
+  }
+  return {h, Rect{h.x0, h.y0, h.x1, h.y1}, format, sparse};
+}
+
+// The runs of a sparse fragment, checked against its pixel count; *offset moves past them.
+std::vector<std::uint32_t> read_runs(std::span<const std::byte> bytes, std::size_t* offset,
+                                     std::uint32_t pixel_count, std::uint64_t* active) {
+  std::uint32_t pairs = 0;
+  if (bytes.size() - *offset < sizeof pairs) corrupt(*offset, "message ends inside the runs");
+  std::memcpy(&pairs, bytes.data() + *offset, sizeof pairs);
+  *offset += sizeof pairs;
+  if (pairs == 0 || std::uint64_t{pairs} > std::uint64_t{pixel_count} / 2 + 1) {
+    corrupt(*offset,
+            std::to_string(pairs) + " run pairs for " + std::to_string(pixel_count) + " pixels");
+  }
+  if ((bytes.size() - *offset) / (2 * sizeof(std::uint32_t)) < pairs) {
+    corrupt(*offset, "message ends inside the runs");
+  }
+  std::vector<std::uint32_t> runs(2 * std::size_t{pairs});
+  std::memcpy(runs.data(), bytes.data() + *offset, runs.size() * sizeof(std::uint32_t));
+  *offset += runs.size() * sizeof(std::uint32_t);
+  std::uint64_t total = 0;
+  *active = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const bool first = i == 0, last = i + 1 == runs.size();
+    if (runs[i] == 0 && !first && !last) corrupt(*offset, "an inner run of length 0");
+    total += runs[i];
+    if (i % 2 == 1) *active += runs[i];
+  }
+  if (total != pixel_count) {
+    corrupt(*offset,
+            "runs of " + std::to_string(total) + " pixels for " + std::to_string(pixel_count));
+  }
+  return runs;
+}
+
+// A sparse fragment's active pixels, placed by its runs; *offset moves past them.
+void decode_sparse(std::span<const std::byte> bytes, std::size_t* offset,
+                   const std::vector<std::uint32_t>& runs, WirePixelFormat format, Rgba* pixels) {
+  const std::size_t bpp = wire_pixel_bytes(format);
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < runs.size(); i += 2) {
+    at += runs[i];
+    const std::size_t count = runs[i + 1];
+    const std::byte* in = bytes.data() + *offset;
+    for (std::size_t k = 0; k < count * bpp; k += bpp) {
+      if (std::all_of(in + k, in + k + bpp, [](std::byte b) { return b == std::byte{0}; })) {
+        corrupt(*offset + k, "an active pixel of zero bytes");
+      }
+    }
+    decode_pixels(pixels + at, in, count, format);
+    at += count;
+    *offset += count * bpp;
+  }
+}
+
+}  // namespace
+
 std::vector<Fragment> decode_fragments(std::span<const std::byte> bytes, WirePixelFormat expected) {
   std::vector<Fragment> fragments;
   std::size_t offset = 0;
   while (offset < bytes.size()) {
-    if (bytes.size() - offset < kFragmentHeaderBytes)
-      corrupt(offset, "message ends inside a header");
-    Header h;
-    std::memcpy(&h, bytes.data() + offset, sizeof h);
-    if (h.magic != kFragmentMagic) corrupt(offset, "bad magic " + std::to_string(h.magic));
-    if (h.version != kFragmentVersion) {
-      corrupt(offset, "version " + std::to_string(h.version) + ", expected " +
-                          std::to_string(kFragmentVersion));
-    }
-    const bool sparse = (h.format & kSparseFormatBit) != 0;
-    const auto code = static_cast<std::uint8_t>(h.format & ~kSparseFormatBit);
-    if (!known_format(code)) corrupt(offset, "unknown pixel format " + std::to_string(h.format));
-    const auto format = static_cast<WirePixelFormat>(code);
-    if (format != expected) {
-      corrupt(offset, "pixel format " + std::string(to_string(format)) + ", expected " +
-                          std::string(to_string(expected)));
-    }
-    if (h.region < 0) corrupt(offset, "negative region " + std::to_string(h.region));
-    // In 64 bits: a corrupt rect must not overflow Rect::width() before it is rejected.
-    const std::int64_t width = std::int64_t{h.x1} - h.x0, height = std::int64_t{h.y1} - h.y0;
-    if (width <= 0 || height <= 0 || width > INT32_MAX || height > INT32_MAX) {
-      corrupt(offset, "empty or oversized rect");
-    }
-    const Rect rect{h.x0, h.y0, h.x1, h.y1};
-    if (width * height != std::int64_t{h.pixel_count}) {
-      corrupt(offset, "pixel count " + std::to_string(h.pixel_count) + " does not match the rect");
-    }
-    const std::size_t bpp = wire_pixel_bytes(format);
+    const FragmentHead head = read_head(bytes, offset, expected);
+    const Header& h = head.h;
+    const std::size_t bpp = wire_pixel_bytes(head.format);
     offset += kFragmentHeaderBytes;
-    if (!sparse) {
+    if (!head.sparse) {
       const std::size_t pixel_bytes = std::size_t{h.pixel_count} * bpp;
       if (bytes.size() - offset < pixel_bytes) corrupt(offset, "message ends inside the pixels");
-      Fragment f{h.block, h.region, Image(rect), FragmentEncoding::Dense};
-      decode_pixels(f.image.pixels().data(), bytes.data() + offset, h.pixel_count, format);
+      Fragment f{h.block, h.region, Image(head.rect), FragmentEncoding::Dense};
+      decode_pixels(f.image.pixels().data(), bytes.data() + offset, h.pixel_count, head.format);
       offset += pixel_bytes;
       fragments.push_back(std::move(f));
       continue;
     }
-    std::uint32_t pairs = 0;
-    if (bytes.size() - offset < sizeof pairs) corrupt(offset, "message ends inside the runs");
-    std::memcpy(&pairs, bytes.data() + offset, sizeof pairs);
-    offset += sizeof pairs;
-    if (pairs == 0 || std::uint64_t{pairs} > std::uint64_t{h.pixel_count} / 2 + 1) {
-      corrupt(offset, std::to_string(pairs) + " run pairs for " + std::to_string(h.pixel_count) +
-                          " pixels");
-    }
-    if ((bytes.size() - offset) / (2 * sizeof(std::uint32_t)) < pairs) {
-      corrupt(offset, "message ends inside the runs");
-    }
-    std::vector<std::uint32_t> runs(2 * std::size_t{pairs});
-    std::memcpy(runs.data(), bytes.data() + offset, runs.size() * sizeof(std::uint32_t));
-    offset += runs.size() * sizeof(std::uint32_t);
-    std::uint64_t total = 0, active = 0;
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const bool first = i == 0, last = i + 1 == runs.size();
-      if (runs[i] == 0 && !first && !last) corrupt(offset, "an inner run of length 0");
-      total += runs[i];
-      if (i % 2 == 1) active += runs[i];
-    }
-    if (total != h.pixel_count) {
-      corrupt(offset,
-              "runs of " + std::to_string(total) + " pixels for " + std::to_string(h.pixel_count));
-    }
+    std::uint64_t active = 0;
+    const std::vector<std::uint32_t> runs = read_runs(bytes, &offset, h.pixel_count, &active);
     if ((bytes.size() - offset) / bpp < active) corrupt(offset, "message ends inside the pixels");
-    Fragment f{h.block, h.region, Image(rect), FragmentEncoding::Sparse};
-    Rgba* pixels = f.image.pixels().data();
-    std::size_t at = 0;
-    for (std::size_t i = 0; i < runs.size(); i += 2) {
-      at += runs[i];
-      const std::size_t count = runs[i + 1];
-      const std::byte* in = bytes.data() + offset;
-      for (std::size_t k = 0; k < count * bpp; k += bpp) {
-        if (std::all_of(in + k, in + k + bpp, [](std::byte b) { return b == std::byte{0}; })) {
-          corrupt(offset + k, "an active pixel of zero bytes");
-        }
-      }
-      decode_pixels(pixels + at, in, count, format);
-      at += count;
-      offset += count * bpp;
-    }
+    Fragment f{h.block, h.region, Image(head.rect), FragmentEncoding::Sparse};
+    decode_sparse(bytes, &offset, runs, head.format, f.image.pixels().data());
     fragments.push_back(std::move(f));
   }
   return fragments;
