@@ -64,6 +64,15 @@ RedistributionSource network_source(const Options& o, const Communicator& comm) 
                                                      : RedistributionSource::Routed;
 }
 
+// The renderer's counts of a frame (a block's or the tiles') into `rec`.
+void record_render_counts(const RenderStats& stats, RankFrameRecord& rec) {
+  rec.rays = stats.rays;
+  rec.rays_cast = stats.rays_cast;
+  rec.samples = stats.samples;
+  rec.shadings = stats.shadings;
+  rec.interpolated_px = stats.interpolated_px;
+}
+
 // Ends compute phase `phase` of `rec`, whose counts must be filled in: its CPU time (this thread's
 // plus `extra_cpu_s` of workers) goes to rec.phase, and the node's time for it, the node model's
 // charge (charged_compute_s: that CPU time with --node host), to rec.charged_s; the
@@ -190,10 +199,7 @@ std::vector<Fragment> FramePipeline::fetch_and_render_tiles(const Camera& camera
   for (const Fragment& f : fragments) {
     rec.local_image_px += static_cast<std::uint64_t>(f.image.rect().area());
   }
-  rec.rays = stats.rays;
-  rec.rays_cast = stats.rays_cast;
-  rec.samples = stats.samples;
-  rec.shadings = stats.shadings;
+  record_render_counts(stats, rec);
   end_compute_phase(comm_, clock, stats.worker_cpu_s, true, options_.node, Phase::Render, rec);
   return fragments;
 }
@@ -211,11 +217,7 @@ LocalImage FramePipeline::render_local(const Camera& camera, RankFrameRecord& re
     local.image = renderer_->render(camera, &render_stats);
   }
   rec.local_image_px = static_cast<std::uint64_t>(local.image.rect().area());
-  rec.rays = render_stats.rays;
-  rec.rays_cast = render_stats.rays_cast;
-  rec.samples = render_stats.samples;
-  rec.shadings = render_stats.shadings;
-  rec.interpolated_px = render_stats.interpolated_px;
+  record_render_counts(render_stats, rec);
   // Direct send packs its fragments with the render (charged there); the swap schemes pack in
   // their rounds, charged with the merges (swap_and_gather).
   rec.packed_px = options_.composite.scheme == CompositeScheme::Direct
@@ -247,15 +249,8 @@ std::vector<Fragment> FramePipeline::redistribute_direct(const LocalImage& local
     }
     rec.phase[static_cast<int>(Phase::Redistribute)] = clock.elapsed();
   }
-  rec.bytes_sent = xs.bytes_sent;
-  rec.messages_sent = xs.messages_sent;
-  rec.pixels_sent = xs.pixels_sent;
-  rec.active_px_sent = xs.active_px_sent;
-  rec.fragments_sent = xs.fragments_sent;
   DELTACAST_CHECK_EQ(xs.pixels_sent, rec.packed_px);
-  rec.unpacked_px = xs.pixels_received;
-  rec.charged_s[static_cast<int>(Phase::Redistribute)] =
-      charged_compute_s(options_.node, Phase::Redistribute, rec);
+  record_redistribution(options_.node, xs, xs.fragments_sent, rec);
   rec.bytes_kept_local = xs.bytes_kept_local;
   result.bytes_to = xs.bytes_to;
   result.bytes_to.resize(static_cast<std::size_t>(comm_.size()), 0);

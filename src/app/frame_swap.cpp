@@ -44,15 +44,8 @@ void FramePipeline::swap_and_gather(const Camera& camera, const LocalImage& loca
     rec.phase[static_cast<int>(Phase::Redistribute)] = {rounds.cpu_s - ss.merge.cpu_s,
                                                         rounds.wall_s - ss.merge.wall_s};
   }
-  rec.bytes_sent = ss.bytes_sent;
-  rec.messages_sent = ss.messages_sent;
-  rec.pixels_sent = ss.pixels_sent;
-  rec.active_px_sent = ss.active_px_sent;
-  rec.fragments_sent = ss.messages_sent;
   rec.packed_px = ss.pixels_sent;
-  rec.unpacked_px = ss.pixels_received;
-  rec.charged_s[static_cast<int>(Phase::Redistribute)] =
-      charged_compute_s(options_.node, Phase::Redistribute, rec);
+  record_redistribution(options_.node, ss, ss.messages_sent, rec);
   result.bytes_to = ss.bytes_to;
   if (options_.redistribution_only) return;
   {

@@ -63,6 +63,22 @@ CompositeCounts composite_counts(const RankFrameRecord& record);
 // record.charged_s, and a simulated run injects exactly this as the phase's computation.
 double charged_compute_s(const NodeModel& model, Phase phase, const RankFrameRecord& record);
 
+// A redistribution's counts (direct send's ExchangeStats, the swap rounds' SwapStats) into
+// `record`, with the fragments or pieces it sent, and the node model's charge for the phase
+// (record.packed_px must be filled in).
+template <class Stats>
+void record_redistribution(const NodeModel& model, const Stats& stats, std::uint64_t fragments_sent,
+                           RankFrameRecord& record) {
+  record.bytes_sent = stats.bytes_sent;
+  record.messages_sent = stats.messages_sent;
+  record.pixels_sent = stats.pixels_sent;
+  record.active_px_sent = stats.active_px_sent;
+  record.fragments_sent = fragments_sent;
+  record.unpacked_px = stats.pixels_received;
+  record.charged_s[static_cast<int>(Phase::Redistribute)] =
+      charged_compute_s(model, Phase::Redistribute, record);
+}
+
 struct Spread {
   double min = 0.0, mean = 0.0, max = 0.0;
 };
