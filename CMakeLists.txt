@@ -41,6 +41,13 @@ target_include_directories(deltacast_core INTERFACE
 install(TARGETS deltacast_core EXPORT deltacastTargets)
 install(DIRECTORY include/core/deltacast DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
+# deltacast::cli: what the programs' command lines share (options bound to typed fields through
+# CLI11, the parse and its one-line refusals); headers only, not installed.
+add_library(deltacast_cli INTERFACE)
+add_library(deltacast::cli ALIAS deltacast_cli)
+target_include_directories(deltacast_cli INTERFACE ${PROJECT_SOURCE_DIR}/include/cli)
+target_link_libraries(deltacast_cli INTERFACE deltacast::core CLI11::CLI11)
+
 add_subdirectory(src/volume)
 add_subdirectory(src/render)
 add_subdirectory(src/composite)

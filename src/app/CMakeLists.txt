@@ -36,7 +36,7 @@ deltacast_add_library(app
     tf_presets.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/tf_presets_table.cpp
   PUBLIC deltacast::render deltacast::composite deltacast::mesh_map deltacast::volume glm::glm
-  PRIVATE OpenEXR::OpenEXR PNG::PNG CLI11::CLI11 nlohmann_json::nlohmann_json)
+  PRIVATE OpenEXR::OpenEXR PNG::PNG deltacast::cli nlohmann_json::nlohmann_json)
 
 # The version --version prints, from project(VERSION).
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/deltacast/version.h @ONLY)

@@ -81,9 +81,8 @@ CLI::Option* add_vec3_option(CLI::App& app, const std::string& name, glm::vec3& 
 CLI::Option* add_weight_option(CLI::App& app, const std::string& name, float& field,
                                const std::string& help) {
   return add_checked_option(
-             app, name, field, [](float v) { return v >= 0.0f && v <= 1.0f; },
-             "give a weight in [0, 1]", help)
-      ->default_str(str(field));
+      app, name, field, [](float v) { return v >= 0.0f && v <= 1.0f; }, "give a weight in [0, 1]",
+      help);
 }
 
 // A modelled bandwidth in MB/s kept in bytes/s, bounded so that the modelled times stay finite:
@@ -155,8 +154,7 @@ void add_camera_options(CLI::App& app, Options& o) {
   // From 0.001 degrees: a narrower view puts the default eye past the camera's distance limit.
   add_checked_option(
       app, "--fovy", c.fovy_deg, [](float v) { return v >= 0.001f && v < 180.0f; },
-      "give degrees from 0.001 to below 180", "vertical field of view in degrees (perspective)")
-      ->default_str(str(c.fovy_deg));
+      "give degrees from 0.001 to below 180", "vertical field of view in degrees (perspective)");
   add_checked_store<float>(
       app, "--ortho", [](float v) { return v > 0.0f && std::isfinite(v); },
       "give a positive view height in world units",
@@ -167,13 +165,11 @@ void add_camera_options(CLI::App& app, Options& o) {
       "orthographic camera with this view height in world units instead");
   add_checked_option(
       app, "--frames", o.frames, [](int v) { return v >= 1; }, "give at least 1 frame",
-      "number of frames")
-      ->default_str(str(o.frames));
+      "number of frames");
   add_checked_option(
       app, "--orbit", o.orbit_deg, [](float v) { return std::isfinite(v); },
       "give degrees per frame",
-      "degrees the camera orbits the look-at point (about --up) per frame")
-      ->default_str(str(o.orbit_deg));
+      "degrees the camera orbits the look-at point (about --up) per frame");
   // Declared after the camera options it excludes, so that their counts are known here.
   app.add_option_function<std::string>(
       "--camera-path",
@@ -216,15 +212,13 @@ void add_iso_options(CLI::App& app, Options& o) {
   add_checked_option(
       app, "--surface-opacity", iso.opacity, [](float v) { return v > 0.0f && v <= 1.0f; },
       "give an opacity in (0, 1]",
-      "isosurface opacity in (0,1]; below 1 the surfaces behind show through")
-      ->default_str(str(iso.opacity));
+      "isosurface opacity in (0,1]; below 1 the surfaces behind show through");
   add_weight_option(app, "--ambient", iso.ambient, "Blinn-Phong ambient weight");
   add_weight_option(app, "--diffuse", iso.diffuse, "Blinn-Phong diffuse weight");
   add_weight_option(app, "--specular", iso.specular, "Blinn-Phong specular weight");
   add_checked_option(
       app, "--shininess", iso.shininess, [](float v) { return v >= 1.0f && v <= 10000.0f; },
-      "give an exponent in [1, 10000]", "Blinn-Phong specular exponent")
-      ->default_str(str(iso.shininess));
+      "give an exponent in [1, 10000]", "Blinn-Phong specular exponent");
 }
 
 // The transfer function: a preset is built in, a file is read by open_inputs().
@@ -278,8 +272,7 @@ void add_sampling_options(CLI::App& app, Options& o) {
   RenderSettings& r = o.render;
   add_checked_option(
       app, "--step", r.step_vox, [](float v) { return v >= 0.01f && v <= 8.0f; },
-      "give a step in [0.01, 8] voxels", "sample step along rays in voxels")
-      ->default_str(str(r.step_vox));
+      "give a step in [0.01, 8] voxels", "sample step along rays in voxels");
   app.add_option_function<std::string>(
          "--art",
          [&r](const std::string& text) {
@@ -303,18 +296,15 @@ void add_sampling_options(CLI::App& app, Options& o) {
   add_checked_option(
       app, "--adaptive-tolerance", r.adaptive_tolerance,
       [](float v) { return v >= 0.0f && std::isfinite(v); }, "give a tolerance >= 0",
-      "largest corner colour difference a triangle may have without subdividing")
-      ->default_str(str(r.adaptive_tolerance));
+      "largest corner colour difference a triangle may have without subdividing");
   add_checked_option(
       app, "--adaptive-lattice", r.adaptive_lattice_px,
       [](int l) { return l >= 1 && l <= 64 && (l & (l - 1)) == 0; },
       "give a power of two in [1, 64]",
-      "coarse triangle lattice spacing in pixels, a power of two in [1, 64]")
-      ->default_str(str(r.adaptive_lattice_px));
+      "coarse triangle lattice spacing in pixels, a power of two in [1, 64]");
   add_checked_option(
       app, "--threads", r.threads, [](int v) { return v >= 1 && v <= 256; },
-      "give 1 to 256 threads", "render threads per rank (under mpirun also give --bind-to none)")
-      ->default_str(str(r.threads));
+      "give 1 to 256 threads", "render threads per rank (under mpirun also give --bind-to none)");
 }
 
 void add_render_options(CLI::App& app, Options& o) {

@@ -3,6 +3,9 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "deltacast/options.h"
@@ -112,33 +115,12 @@ ParseResult parse_options(int argc, const char* const* argv) {
   detail::add_options(app, o);
   arrange_help(app);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
+  if (std::optional<std::string> message = cli::parse_command_line(
+          app, argc, argv, "deltacast",
+          [](const CLI::App& parsed) { return closest_option_hint(parsed, parsed.remaining()); })) {
     result.exit_now = true;
-    result.message = app.help();
+    result.message = std::move(*message);
     return result;
-  } catch (const CLI::CallForVersion& e) {
-    result.exit_now = true;
-    result.message = e.what();
-    return result;
-  } catch (const CLI::ExtrasError& e) {
-    const std::string hint = closest_option_hint(app, app.remaining());
-    throw UserError((hint.empty() ? std::string(e.what()) : hint) + " (see deltacast --help)");
-  } catch (const CLI::ParseError& e) {
-    std::string what = e.what();
-    throw UserError(what + " (see deltacast --help)");
-  } catch (const UserError&) {
-    // A value refused as the command line was read (the options' callbacks run before CLI11
-    // looks at --help and --version): --help and --version still win.
-    if (app.get_help_ptr()->count() > 0 || app.get_version_ptr()->count() > 0) {
-      result.exit_now = true;
-      result.message = app.get_help_ptr()->count() > 0
-                           ? app.help()
-                           : std::string("deltacast ") + DELTACAST_VERSION;
-      return result;
-    }
-    throw;
   }
   detail::check_options(app, o);
   return result;

@@ -9,12 +9,12 @@ deltacast_add_library(sim
     sim_image_partition.cpp
     sim_options.cpp
   PUBLIC deltacast::render deltacast::volume glm::glm
-  PRIVATE CLI11::CLI11)
+  PRIVATE deltacast::cli)
 
 add_executable(deltacast-sim sim_main.cpp)
 target_link_libraries(deltacast-sim PRIVATE deltacast::sim)
 deltacast_target_defaults(deltacast-sim)
 
 add_executable(deltacast-model model_main.cpp)
-target_link_libraries(deltacast-model PRIVATE deltacast::mesh_map CLI11::CLI11)
+target_link_libraries(deltacast-model PRIVATE deltacast::mesh_map deltacast::cli)
 deltacast_target_defaults(deltacast-model)

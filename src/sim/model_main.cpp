@@ -11,34 +11,30 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <sstream>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "deltacast/check.h"
+#include "deltacast/cli_options.h"
 #include "deltacast/network_model.h"
+#include "deltacast/quote.h"
+#include "deltacast/text_fields.h"
 
 namespace {
 
+// "8,64,512": numbers >= 1 (text_fields.h's rules); throws UserError naming the option.
 std::vector<double> parse_list(const std::string& text, const char* option) {
   std::vector<double> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || !(v >= 1.0) || !std::isfinite(v)) {
-      throw deltacast::UserError(std::string(option) + " " + text +
+  for (const std::string_view item : deltacast::detail::split(text, ',')) {
+    const std::optional<double> v = deltacast::detail::parse_number(item);
+    if (!v || !(*v >= 1.0) || !std::isfinite(*v)) {
+      throw deltacast::UserError(std::string(option) + " " + deltacast::quote_input(text) +
                                  " is not a list of numbers >= 1: give them as 8,64,512");
     }
-    values.push_back(v);
+    values.push_back(*v);
   }
-  if (values.empty()) throw deltacast::UserError(std::string(option) + " is empty");
   return values;
 }
 
@@ -47,31 +43,37 @@ std::vector<double> parse_list(const std::string& text, const char* option) {
 int main(int argc, char** argv) {
   using namespace deltacast;
   CLI::App app{"deltacast-model: the paper's redistribution model (eqs. 5-13) as a CSV table"};
-  std::string n_text = "8,27,64,125,216,512", d_text = "64,128,256,512";
+  std::vector<double> ns{8, 27, 64, 125, 216, 512}, ds{64, 128, 256, 512};
   double c_mbps = 25.0, bytes_per_voxel = 1.0, bytes_per_pixel = 4.0, r = 1.0, h = 0.0;
   int screen = 256;
-  app.add_option("--n", n_text, "node counts")->capture_default_str();
-  app.add_option("--d", d_text, "data cube edges (d^3 samples)")->capture_default_str();
-  app.add_option("--c", c_mbps, "channel bandwidth in MB/s")->capture_default_str();
-  app.add_option("--bytes-per-voxel", bytes_per_voxel, "bytes of one data sample")
-      ->capture_default_str();
-  app.add_option("--bytes-per-pixel", bytes_per_pixel, "bytes of one local-image pixel")
-      ->capture_default_str();
-  app.add_option("--r", r, "replication factor of the image partition (1..n)")
-      ->capture_default_str();
-  app.add_option("--h", h, "cache hit ratio of the image partition: r becomes max(r, n h)")
-      ->capture_default_str();
-  app.add_option("--screen", screen, "screen edge in pixels; 0: p^(1/2) = 2 d^(1/3)")
-      ->capture_default_str();
+  app.add_option_function<std::string>(
+         "--n", [&ns](const std::string& text) { ns = parse_list(text, "--n"); }, "node counts")
+      ->default_str("8,27,64,125,216,512");
+  app.add_option_function<std::string>(
+         "--d", [&ds](const std::string& text) { ds = parse_list(text, "--d"); },
+         "data cube edges (d^3 samples)")
+      ->default_str("64,128,256,512");
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  cli::add_checked_option(app, "--c", c_mbps, positive, "give a positive bandwidth",
+                          "channel bandwidth in MB/s");
+  cli::add_checked_option(app, "--bytes-per-voxel", bytes_per_voxel, positive,
+                          "give a positive size", "bytes of one data sample");
+  cli::add_checked_option(app, "--bytes-per-pixel", bytes_per_pixel, positive,
+                          "give a positive size", "bytes of one local-image pixel");
+  cli::add_checked_option(
+      app, "--r", r, [](double v) { return v >= 1.0 && std::isfinite(v); }, "give 1 or more",
+      "replication factor of the image partition (1..n)");
+  cli::add_checked_option(
+      app, "--h", h, [](double v) { return v >= 0.0 && v <= 1.0; }, "give a ratio in [0, 1]",
+      "cache hit ratio of the image partition: r becomes max(r, n h)");
+  cli::add_checked_option(
+      app, "--screen", screen, [](int v) { return v >= 0; }, "give 0 or more pixels",
+      "screen edge in pixels; 0: p^(1/2) = 2 d^(1/3)");
   try {
-    app.parse(argc, argv);
-    const auto ns = parse_list(n_text, "--n");
-    const auto ds = parse_list(d_text, "--d");
-    if (!(c_mbps > 0.0) || !(bytes_per_voxel > 0.0) || !(bytes_per_pixel > 0.0) || !(r >= 1.0) ||
-        !(h >= 0.0 && h <= 1.0) || screen < 0) {
-      throw UserError(
-          "--c, --bytes-per-voxel, --bytes-per-pixel must be positive, --r >= 1, --h in [0, 1], "
-          "--screen >= 0");
+    if (const std::optional<std::string> help =
+            cli::parse_command_line(app, argc, argv, "deltacast-model")) {
+      std::cout << *help;
+      return 0;
     }
     const double c = c_mbps * 1e6;
     std::printf(
@@ -96,12 +98,6 @@ int main(int argc, char** argv) {
                     t9 > 0.0 ? t6 / t9 : 0.0, std::cbrt(d / n));
       }
     }
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "deltacast-model: error: " << e.what() << "\n";
-    return 2;
   } catch (const UserError& e) {
     std::cerr << "deltacast-model: error: " << e.what() << "\n";
     return 2;

@@ -1,17 +1,20 @@
 #include "deltacast/sim_options.h"
 
-#include <charconv>
 #include <cmath>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 
 #include "deltacast/block_decomposition.h"
 #include "deltacast/check.h"
+#include "deltacast/cli_options.h"
 #include "deltacast/sim_image_partition.h"
 #include "deltacast/sim_object_partition.h"
+#include "deltacast/text_fields.h"
 
 namespace deltacast {
 
@@ -19,11 +22,12 @@ namespace {
 
 constexpr std::size_t kMaxAngles = 100000;
 
+// A finite number, by text_fields.h's rules.
 bool parse_double(std::string_view text, double* value) {
-  if (text.empty()) return false;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, *value);
-  return ec == std::errc() && ptr == end && std::isfinite(*value);
+  const std::optional<double> v = detail::parse_number(text);
+  if (!v || !std::isfinite(*v)) return false;
+  *value = *v;
+  return true;
 }
 
 [[noreturn]] void bad_angles(std::string_view text, const std::string& why) {
@@ -31,23 +35,12 @@ bool parse_double(std::string_view text, double* value) {
                   ": give START:STOP:STEP in degrees (such as 0:90:5) or a list such as 0,15,30");
 }
 
-std::vector<std::string_view> split(std::string_view text, char sep) {
-  std::vector<std::string_view> parts;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t at = text.find(sep, start);
-    parts.push_back(text.substr(start, at == std::string_view::npos ? at : at - start));
-    if (at == std::string_view::npos) return parts;
-    start = at + 1;
-  }
-}
-
 }  // namespace
 
 std::vector<double> parse_angle_list(std::string_view text) {
   std::vector<double> angles;
   if (text.find(':') != std::string_view::npos) {
-    const std::vector<std::string_view> parts = split(text, ':');
+    const std::vector<std::string_view> parts = detail::split(text, ':');
     double start = 0.0, stop = 0.0, step = 0.0;
     if (parts.size() != 3 || !parse_double(parts[0], &start) || !parse_double(parts[1], &stop) ||
         !parse_double(parts[2], &step)) {
@@ -63,7 +56,7 @@ std::vector<double> parse_angle_list(std::string_view text) {
     }
     return angles;
   }
-  for (const std::string_view part : split(text, ',')) {
+  for (const std::string_view part : detail::split(text, ',')) {
     double a = 0.0;
     if (!parse_double(part, &a)) bad_angles(text, "is not a list of angles");
     angles.push_back(a);
@@ -71,6 +64,32 @@ std::vector<double> parse_angle_list(std::string_view text) {
   if (angles.size() > kMaxAngles) bad_angles(text, "has too many angles");
   return angles;
 }
+
+namespace {
+
+// The options both experiments take, bound to their typed fields.
+void add_common_options(CLI::App& sub, SimOptions& o, const std::string& default_angles) {
+  sub.add_option_function<std::string>(
+         "--subsets", [&o](const std::string& text) { o.shape = parse_subset_shape(text); },
+         enum_choices(kSubsetShapes, " | ", " | "))
+      ->default_str(subset_shape_name(o.shape));
+  cli::add_checked_option(
+      sub, "--n", o.n, [](int n) { return n >= 1; }, "give 1 or more subsets",
+      "number of subsets (nodes)");
+  sub.add_option_function<std::string>(
+         "--rotation", [&o](const std::string& text) { o.rotation = parse_rotation_kind(text); },
+         "1d | 2d | 3d (the paper's rotations) | x | y | z (one axis)")
+      ->default_str(rotation_kind_name(o.rotation));
+  sub.add_option_function<std::string>(
+         "--angles", [&o](const std::string& text) { o.angles_deg = parse_angle_list(text); },
+         "START:STOP:STEP or A,B,C in degrees")
+      ->default_str(default_angles);
+  cli::add_checked_option(
+      sub, "--data", o.data_voxels, [](int d) { return d >= 1 && d <= 1024; },
+      "give 1 to 1024 voxels", "edge of the cubic data set in voxels");
+}
+
+}  // namespace
 
 SimParseResult parse_sim_options(int argc, const char* const* argv) {
   SimParseResult result;
@@ -81,57 +100,27 @@ SimParseResult parse_sim_options(int argc, const char* const* argv) {
       "  image:  image partition with dynamic data, points crossing subset boundaries (Figs. 7-9)\n"
       "Prints a CSV table, one row per angle; every figure is a count, no clock is involved."};
   app.require_subcommand(1, 1);
-  std::string shape = "block", rotation = "1d", angles = "0:90:5";
+  const std::string default_angles = "0:90:5";
+  o.angles_deg = parse_angle_list(default_angles);
   CLI::App* object = app.add_subcommand("object", "object partition (Figs. 10-12)");
   CLI::App* image = app.add_subcommand("image", "image partition with dynamic data (Figs. 7-9)");
-  for (CLI::App* sub : {object, image}) {
-    sub->add_option("--subsets", shape, "slab | shaft | block")->capture_default_str();
-    sub->add_option("--n", o.n, "number of subsets (nodes)")->capture_default_str();
-    sub->add_option("--rotation", rotation,
-                    "1d | 2d | 3d (the paper's rotations) | x | y | z (one axis)")
-        ->capture_default_str();
-    sub->add_option("--angles", angles, "START:STOP:STEP or A,B,C in degrees")
-        ->capture_default_str();
-    sub->add_option("--data", o.data_voxels, "edge of the cubic data set in voxels")
-        ->capture_default_str();
-  }
-  object->add_option("--screen", o.screen_px, "edge of the square screen in pixels")
-      ->capture_default_str();
-  std::string view = "face";
-  object
-      ->add_option(
-          "--view", view,
-          "face (the paper's: zero rotation fills the screen with the front face, so a "
-          "rotated cube is clipped) | whole (view height the cube's diagonal: never clipped)")
-      ->capture_default_str();
+  for (CLI::App* sub : {object, image}) add_common_options(*sub, o, default_angles);
+  cli::add_checked_option(
+      *object, "--screen", o.screen_px, [](int p) { return p >= 1 && p <= 4096; },
+      "give 1 to 4096 pixels", "edge of the square screen in pixels");
+  cli::add_enum_option(
+      *object, "--view", o.view, kSimViews,
+      "face (the paper's: zero rotation fills the screen with the front face, so a "
+      "rotated cube is clipped) | whole (view height the cube's diagonal: never clipped)");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
+  if (std::optional<std::string> message =
+          cli::parse_command_line(app, argc, argv, "deltacast-sim")) {
     result.exit_now = true;
-    result.message = app.help();
+    result.message = std::move(*message);
     return result;
-  } catch (const CLI::ParseError& e) {
-    throw UserError(std::string(e.what()) + " (see deltacast-sim --help)");
   }
   o.experiment =
       object->parsed() ? SimExperiment::kObjectPartition : SimExperiment::kImagePartition;
-  o.shape = parse_subset_shape(shape);
-  o.rotation = parse_rotation_kind(rotation);
-  o.angles_deg = parse_angle_list(angles);
-  if (view == "whole") {
-    o.view = SimView::kWhole;
-  } else if (view != "face") {
-    throw UserError("--view " + view + " is not a view: give face or whole");
-  }
-  if (o.data_voxels < 1 || o.data_voxels > 1024) {
-    throw UserError("--data " + std::to_string(o.data_voxels) +
-                    " is not a volume size: give 1 to 1024 voxels");
-  }
-  if (o.screen_px < 1 || o.screen_px > 4096) {
-    throw UserError("--screen " + std::to_string(o.screen_px) +
-                    " is not a screen size: give 1 to 4096 pixels");
-  }
   // Refuse an impossible decomposition here, once, rather than at the first angle.
   const glm::ivec3 counts = subset_counts(o.shape, o.n);
   if (counts.x > o.data_voxels || counts.y > o.data_voxels || counts.z > o.data_voxels) {

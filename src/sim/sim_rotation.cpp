@@ -9,32 +9,11 @@
 namespace deltacast {
 
 const char* rotation_kind_name(RotationKind kind) {
-  switch (kind) {
-    case RotationKind::kAboutX:
-      return "x";
-    case RotationKind::kAboutY:
-      return "y";
-    case RotationKind::kAboutZ:
-      return "z";
-    case RotationKind::k1d:
-      return "1d";
-    case RotationKind::k2d:
-      return "2d";
-    case RotationKind::k3d:
-      return "3d";
-  }
-  return "?";
+  return name_of(kRotationKinds, kind).data();  // the table's names are string literals
 }
 
 RotationKind parse_rotation_kind(std::string_view text) {
-  if (text == "x") return RotationKind::kAboutX;
-  if (text == "y") return RotationKind::kAboutY;
-  if (text == "z") return RotationKind::kAboutZ;
-  if (text == "1d" || text == "1D") return RotationKind::k1d;
-  if (text == "2d" || text == "2D") return RotationKind::k2d;
-  if (text == "3d" || text == "3D") return RotationKind::k3d;
-  throw UserError("--rotation " + std::string(text) +
-                  " is not a rotation: give 1d, 2d, 3d, x, y or z");
+  return parse_enum(kRotationKinds, text, "--rotation");
 }
 
 glm::dmat3 axis_rotation(int axis, double angle_deg) {

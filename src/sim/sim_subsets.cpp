@@ -9,23 +9,14 @@
 namespace deltacast {
 
 const char* subset_shape_name(SubsetShape shape) {
-  switch (shape) {
-    case SubsetShape::kSlab:
-      return "slab";
-    case SubsetShape::kShaft:
-      return "shaft";
-    case SubsetShape::kBlock:
-      return "block";
-  }
-  return "?";
+  return name_of(kSubsetShapes, shape).data();  // the table's names are string literals
 }
 
 SubsetShape parse_subset_shape(std::string_view text) {
-  if (text == "slab" || text == "slabs") return SubsetShape::kSlab;
-  if (text == "shaft" || text == "shafts") return SubsetShape::kShaft;
-  if (text == "block" || text == "blocks") return SubsetShape::kBlock;
-  throw UserError("--subsets " + std::string(text) +
-                  " is not a subset shape: give slab, shaft or block");
+  for (const EnumName<SubsetShape>& entry : kSubsetShapes.names) {
+    if (same_without_case(std::string(entry.name) + "s", text)) return entry.value;  // plural
+  }
+  return parse_enum(kSubsetShapes, text, "--subsets");
 }
 
 glm::ivec2 near_square_factorization(int n) {

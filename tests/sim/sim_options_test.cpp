@@ -53,6 +53,30 @@ TEST(ParseSimOptions, ObjectAndImage) {
   EXPECT_TRUE(parse({"--help"}).exit_now);
 }
 
+// Each option is bound to its typed field: names without regard to case (and a shape's plural),
+// numbers checked as they are read, and --help winning over a refused value.
+TEST(ParseSimOptions, TypedAsTheCommandLineIsRead) {
+  const SimOptions o =
+      parse({"object", "--subsets", "Slabs", "--rotation", "2D", "--view", "WHOLE"}).options;
+  EXPECT_EQ(o.shape, SubsetShape::kSlab);
+  EXPECT_EQ(o.rotation, RotationKind::k2d);
+  EXPECT_EQ(o.view, SimView::kWhole);
+  EXPECT_EQ(parse({"image"}).options.angles_deg.size(), 19u);  // the default 0:90:5
+  EXPECT_TRUE(parse({"object", "--data", "0", "--help"}).exit_now);
+  try {
+    parse({"object", "--data", "2000"});
+    ADD_FAILURE() << "--data 2000 accepted";
+  } catch (const UserError& e) {
+    EXPECT_EQ(std::string(e.what()), "--data 2000 is out of range: give 1 to 1024 voxels");
+  }
+  try {
+    parse({"object", "--view", "wide"});
+    ADD_FAILURE() << "--view wide accepted";
+  } catch (const UserError& e) {
+    EXPECT_EQ(std::string(e.what()), "--view 'wide' is not known: use face or whole");
+  }
+}
+
 TEST(ParseSimOptions, RefusesBadOptionsWithOneLine) {
   const std::vector<std::vector<const char*>> bad = {
       {},

@@ -17,12 +17,16 @@
 
 #include <glm/glm.hpp>
 
+#include "deltacast/enum_names.h"
+
 namespace deltacast {
 
 // Shorter pieces are corner or edge grazes, not pixels of a local image.
 inline constexpr float kMinSegmentVoxels = 1e-3f;
 
 enum class SimView { kFace, kWhole };
+inline constexpr EnumTable<SimView, 2> kSimViews{
+    "view", {{{SimView::kFace, "face"}, {SimView::kWhole, "whole"}}}};
 
 struct ObjectPartitionSpec {
   int data_voxels = 64;

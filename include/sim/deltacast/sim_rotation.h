@@ -9,6 +9,8 @@
 
 #include <glm/glm.hpp>
 
+#include "deltacast/enum_names.h"
+
 namespace deltacast {
 
 enum class RotationKind {
@@ -20,9 +22,17 @@ enum class RotationKind {
   k3d,      // the angle about x, then y, then z
 };
 
+inline constexpr EnumTable<RotationKind, 6> kRotationKinds{"rotation",
+                                                           {{{RotationKind::k1d, "1d"},
+                                                             {RotationKind::k2d, "2d"},
+                                                             {RotationKind::k3d, "3d"},
+                                                             {RotationKind::kAboutX, "x"},
+                                                             {RotationKind::kAboutY, "y"},
+                                                             {RotationKind::kAboutZ, "z"}}}};
+
 // "x", "y", "z", "1d", "2d", "3d".
 const char* rotation_kind_name(RotationKind kind);
-// Accepts the names above; throws UserError naming the value otherwise.
+// Accepts the names above without regard to case; throws UserError naming the value otherwise.
 RotationKind parse_rotation_kind(std::string_view text);
 
 // Right-handed rotation by angle_deg about coordinate axis 0 (x), 1 (y) or 2 (z).

@@ -15,13 +15,20 @@
 
 #include <glm/glm.hpp>
 
+#include "deltacast/enum_names.h"
+
 namespace deltacast {
 
 enum class SubsetShape { kSlab, kShaft, kBlock };
+inline constexpr EnumTable<SubsetShape, 3> kSubsetShapes{"subset shape",
+                                                         {{{SubsetShape::kSlab, "slab"},
+                                                           {SubsetShape::kShaft, "shaft"},
+                                                           {SubsetShape::kBlock, "block"}}}};
 
 // "slab", "shaft", "block".
 const char* subset_shape_name(SubsetShape shape);
-// Accepts the names above (and their plurals); throws UserError naming the value otherwise.
+// Accepts the names above (and their plurals) without regard to case; throws UserError naming the
+// value otherwise.
 SubsetShape parse_subset_shape(std::string_view text);
 
 // The most nearly square factorization a*b == n with a >= b. For a prime n: (n, 1).
