@@ -25,6 +25,7 @@ deltacast_add_library(app
     output_file.cpp
     output_paths.cpp
     options_bind.cpp
+    options_bind_render.cpp
     options_check.cpp
     options_cli.cpp
     options_output.cpp
@@ -32,6 +33,7 @@ deltacast_add_library(app
     peak_memory.cpp
     progress.cpp
     report.cpp
+    report_json.cpp
     scene.cpp
     tf_presets.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/tf_presets_table.cpp

@@ -19,6 +19,10 @@ namespace deltacast::detail {
 
 // Declares every option on app, each bound to its typed field of o (options_bind.cpp).
 void add_options(CLI::App& app, Options& o);
+// The rendering options among them (options_bind_render.cpp).
+void add_render_options(CLI::App& app, Options& o);
+// "X,Y,Z" of three finite numbers, or a UserError naming `option`.
+glm::vec3 parse_vec3(const std::string& text, const std::string& option);
 // The checks of options against each other after the parse, in the order the messages are given.
 void check_options(const CLI::App& app, Options& o);
 // --dump-local: that the folder can be created (open_inputs).

@@ -14,6 +14,9 @@
 
 namespace deltacast {
 
+// The run's mode as the table and the report name it: iso, dvr or the Sec. 5 test program.
+const char* mode_name(const Options& options);
+
 void print_run_header(std::ostream& out, const Options& options, const BlockGrid& blocks,
                       const MeshShape& mesh, RedistributionSource source, int ranks);
 // "  data: DESCRIPTION, values LO to HI; iso V, transfer function over A..B": what the data's
