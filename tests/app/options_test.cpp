@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "deltacast/check.h"
+#include "deltacast/scene.h"
 #include "deltacast/version.h"
 
 namespace deltacast {
@@ -292,6 +293,10 @@ TEST(ParseOptions, ParsingOpensNoFile) {
   ASSERT_NE(gaussian.volume_source, nullptr);
   EXPECT_EQ(gaussian.volume_source->grid().dims, glm::ivec3(12, 10, 8));
   EXPECT_EQ(gaussian.dims, glm::ivec3(12, 10, 8));
+  // build_scene reads the blocks from that source: --volume is not opened again.
+  gaussian.volume = dir.file("gone.nrrd");
+  const RankScene scene = build_scene(gaussian, 0, 1);
+  EXPECT_EQ(scene.voxels.values().size(), std::size_t{12 * 10 * 8});
 }
 
 TEST(ParseOptions, SourcesFile) {
