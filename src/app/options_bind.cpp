@@ -18,7 +18,8 @@ namespace deltacast::detail {
 glm::vec3 parse_vec3(const std::string& text, const std::string& option) {
   glm::vec3 v(0.0f);
   if (parse_float3(text, &v)) return v;
-  throw UserError(option + " " + text + " is not three numbers: give X,Y,Z such as 0.5,0.5,3");
+  throw UserError(option + " " + escape_input(text) +
+                  " is not three numbers: give X,Y,Z such as 0.5,0.5,3");
 }
 
 namespace {
@@ -35,17 +36,19 @@ glm::ivec3 parse_ivec3(const std::string& text, const std::string& option,
       parse_int(parts[2], &v.z)) {
     return v;
   }
-  throw UserError(option + " " + text + " is not three whole numbers: give them as " + example);
+  throw UserError(option + " " + escape_input(text) + " is not three whole numbers: give them as " +
+                  example);
 }
 
 void parse_image_size(const std::string& text, CameraSpec* camera) {
   const auto parts = split(text, 'x');
   int w = 0, h = 0;
   if (parts.size() != 2 || !parse_int(parts[0], &w) || !parse_int(parts[1], &h)) {
-    throw UserError("--image " + text + " is not WIDTHxHEIGHT: give it as 256x256");
+    throw UserError("--image " + escape_input(text) + " is not WIDTHxHEIGHT: give it as 256x256");
   }
   if (w < 1 || h < 1 || w > 32768 || h > 32768) {
-    throw UserError("--image " + text + " is out of range: width and height must be 1 to 32768");
+    throw UserError("--image " + escape_input(text) +
+                    " is out of range: width and height must be 1 to 32768");
   }
   camera->width_px = w;
   camera->height_px = h;
@@ -187,7 +190,7 @@ void add_composite_options(CLI::App& app, Options& o) {
              return;
            }
            if (!parse_int(text, &o.region_px)) {
-             throw UserError("--region " + text +
+             throw UserError("--region " + escape_input(text) +
                              " is not a number: give auto or a side in pixels");
            }
            require(o.region_px >= 1, "--region", text,

@@ -115,7 +115,7 @@ void add_sampling_options(CLI::App& app, Options& o) {
          [&r](const std::string& text) {
            float v = 0.0f;
            if (!parse_float(text, &v) || !(v > 0.0f && v <= 1.0f)) {
-             throw UserError("--art " + text +
+             throw UserError("--art " + escape_input(text) +
                              " is out of range: give an opacity in (0, 1], 1 = off");
            }
            r.art_threshold = v;

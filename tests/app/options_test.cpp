@@ -362,6 +362,24 @@ TEST(ParseOptionsErrors, Algorithm) {
                   {"--dump-local", "--algorithm image"});
 }
 
+// Text that is not a number is refused with the range the option accepts, not the library's
+// "Could not convert", and control bytes in it are shown escaped.
+TEST(ParseOptionsErrors, NumbersThatAreNotNumbers) {
+  EXPECT_EQ(error_of({"--threads", "nan"}),
+            "--threads nan is not a whole number: give 1 to 256 threads");
+  EXPECT_EQ(error_of({"--frames", "1e3"}),
+            "--frames 1e3 is not a whole number: give at least 1 frame");
+  for (const char* bad : {"abc", "", "1.5", "99999999999999999999"}) {
+    expect_mentions(error_of({"--threads", bad}),
+                    {"--threads", "is not a whole number", "1 to 256"});
+  }
+  EXPECT_EQ(error_of({"--step", "\x1b[2J"}),
+            "--step \\x1b[2J is not a number: give a step in [0.01, 8] voxels");
+  // A value that parses is shown as given, not as the float it became.
+  EXPECT_EQ(error_of({"--step", "1e-40"}),
+            "--step 1e-40 is out of range: give a step in [0.01, 8] voxels");
+}
+
 TEST(ParseOptions, VirtualDelta) {
   const Options o =
       parse_ok({"--mesh", "4x8", "--topology", "torus", "--link-mbps", "50", "--hop-latency-us",

@@ -11,9 +11,12 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "deltacast/check.h"
 #include "deltacast/enum_names.h"
+#include "deltacast/quote.h"
+#include "deltacast/text_fields.h"
 
 namespace deltacast::cli {
 
@@ -31,18 +34,29 @@ inline void require(bool ok, const std::string& option, const std::string& value
   if (!ok) throw UserError(option + " " + value + " is out of range: " + accepted);
 }
 
-// Binds `name` to a T that CLI11 converts (with its own message for text that is not a T), checked
-// by ok() as the command line is read and refused with require()'s line, then given to store().
+// Binds `name` to a T read by text_fields.h's parser (the whole text, blanks and one '+' aside),
+// checked by ok() as the command line is read and refused with require()'s line, then given to
+// store(). Text that is not a T is refused with the same line's accepted values: "--threads abc
+// is not a whole number: give 1 to 256".
 template <class T, class Ok, class Store>
 CLI::Option* add_checked_store(CLI::App& app, const std::string& name, Ok ok,
                                const std::string& accepted, Store store, const std::string& help) {
-  return app.add_option_function<T>(
+  static_assert(std::is_arithmetic_v<T>);
+  CLI::Option* option = app.add_option_function<std::string>(
       name,
-      [ok, store, name, accepted](const T& value) {
-        require(ok(value), name, str(value), accepted);
-        store(value);
+      [ok, store, name, accepted](const std::string& text) {
+        const std::optional<T> value = detail::parse_whole<T>(text);
+        if (!value) {
+          throw UserError(
+              name + " " + escape_input(text) +
+              (std::is_integral_v<T> ? " is not a whole number: " : " is not a number: ") +
+              accepted);
+        }
+        require(ok(*value), name, escape_input(detail::trimmed(text)), accepted);
+        store(*value);
       },
       help);
+  return option->type_name(CLI::detail::type_name<T>());
 }
 
 // The same, stored in `field`, whose value --help shows as the default.
