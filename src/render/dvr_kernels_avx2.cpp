@@ -295,8 +295,7 @@ Rgba BlockCaster::cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int
             });
       } else {
         // Inline here rather than accumulate_batch's out-of-line call: the same operations.
-        j = accumulate_leading(table_entries_, e, f, m, clear, art, &acc, &done,
-                               [](int, __m128 s) { return s; });
+        j = accumulate_leading_unshaded(table_entries_, e, f, m, clear, art, &acc, &done);
       }
       taken += static_cast<std::uint64_t>(j);
       k += j;

@@ -79,5 +79,26 @@ inline int accumulate_leading(const float* entries, const std::int32_t* e, const
   return taken;
 }
 
+// accumulate_leading unshaded, with the same result bit for bit, without its per-sample branches:
+// every one of the leading m samples is accumulated, those marked in `clear` too, since they are
+// exactly zero (their entries are) and acc + (1 - acc.a) * 0 is acc (acc is never -0). Opacity
+// never decreases along the ray (acc.a + (1 - acc.a) * s.a with 0 <= s.a, rounding monotone), so
+// when the batch's last sample leaves it below `art` none before reached it; otherwise the batch is
+// accumulated again with the termination test after each sample. A batch that is all clear only
+// advances.
+inline int accumulate_leading_unshaded(const float* entries, const std::int32_t* e, const float* f,
+                                       int m, unsigned clear, float art, __m128* acc, bool* done) {
+  const unsigned leading = (1u << m) - 1u;
+  if ((clear & leading) == leading) return m;
+  __m128 a = *acc;
+  for (int b = 0; b < m; ++b) a = over_lanes(a, table_sample(entries, e[b], f[b]));
+  if (alpha_of(a) < art) {
+    *acc = a;
+    return m;
+  }
+  return accumulate_leading(entries, e, f, m, clear, art, acc, done,
+                            [](int, __m128 s) { return s; });
+}
+
 }  // namespace
 }  // namespace deltacast::detail
