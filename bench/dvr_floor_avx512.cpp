@@ -2,9 +2,10 @@
 // -mavx512f -mavx512dq -mno-fma (bench/CMakeLists.txt) and called only where the processor has
 // AVX-512 F and DQ.
 // GCC 12's AVX-512 intrinsics start many results from an undefined register, which it then
-// reports as maybe uninitialized.
+// reports as (maybe) uninitialized.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 #include <immintrin.h>
 

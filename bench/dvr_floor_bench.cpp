@@ -33,7 +33,7 @@ struct Floor {
   VoxelBlock voxels;
   MinMaxOctree octree;
   RenderSettings settings;
-  std::unique_ptr<detail::BlockCaster> wide, narrow;
+  std::unique_ptr<detail::BlockCaster> widest, wide, narrow;
   StepTable table;
   std::vector<Ray> rays;  // those with samples in the block
   FloorRays soa;
@@ -65,7 +65,9 @@ const Floor& floor_scene() {
         "1.0 0.71 0.02 0.15 1.0\n",
         "issue 18's transfer function");
     s->settings.opacity_unit = 0.1f;
+    s->widest = std::make_unique<detail::BlockCaster>(s->voxels, &s->octree, s->all, s->settings);
     s->wide = std::make_unique<detail::BlockCaster>(s->voxels, &s->octree, s->all, s->settings);
+    s->wide->use_widest_lanes(false);
     s->narrow = std::make_unique<detail::BlockCaster>(s->voxels, &s->octree, s->all, s->settings);
     s->narrow->use_wide_lanes(false);
     const float dt = step_world(s->grid, s->settings);
@@ -161,6 +163,15 @@ void caster(benchmark::State& state, const detail::BlockCaster& c) {
 }
 
 // The caster's kernels, each ray through cast() (its set-up and run included).
+void BM_CasterLanes16(benchmark::State& state) {
+  if (!detail::BlockCaster::widest_available()) {
+    state.SkipWithError("no AVX-512 F here");
+    return;
+  }
+  caster(state, *floor_scene().widest);
+}
+BENCHMARK(BM_CasterLanes16);
+
 void BM_CasterLanes8(benchmark::State& state) {
   if (!detail::BlockCaster::wide_available()) {
     state.SkipWithError("no AVX2 here");

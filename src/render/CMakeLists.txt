@@ -11,6 +11,7 @@ deltacast_add_library(render INSTALL
     contribution_mask.cpp
     dvr_kernels.cpp
     dvr_kernels_avx2.cpp
+    dvr_kernels_avx512.cpp
     iso_kernels.cpp
     min_max_octree.cpp
     octree_skip.cpp
@@ -30,4 +31,8 @@ deltacast_add_library(render INSTALL
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND
    CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(dvr_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+  # The sixteen-lane unshaded kernel likewise, for AVX-512 F (with its AVX2), under the same
+  # rules and its own object test (render_avx512_object).
+  set_source_files_properties(dvr_kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS
+                              "-mavx512f;-mno-fma")
 endif()

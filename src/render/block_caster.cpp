@@ -45,12 +45,21 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
   const glm::ivec3 cap = glm::max(voxels.grid().dims - 2, glm::ivec3(0));
   cap4i_ = _mm_setr_epi32(cap.x, cap.y, cap.z, 0);
   wide_ = wide_available();
+  widest_ = widest_available();
   build_skip_tables();
 }
 
 bool BlockCaster::wide_available() {
 #if DELTACAST_WIDE_LANES
   return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
+
+bool BlockCaster::widest_available() {
+#if DELTACAST_WIDE_LANES
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f");
 #else
   return false;
 #endif
@@ -86,10 +95,13 @@ Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats, glm::vec2 depths) con
   ++stats.rays;
   if (settings_.mode == RenderMode::Dvr) {
     // cast_dvr_lanes holds sample indices in 32 bits.
-    constexpr std::int64_t kLimit = std::numeric_limits<std::int32_t>::max() - 8;
+    constexpr std::int64_t kLimit = std::numeric_limits<std::int32_t>::max() - 16;
     if (sampler_.quads() && k_lo >= -kLimit && k_hi <= kLimit) {
 #if DELTACAST_WIDE_LANES
-      if (wide_ && skipping_) return cast_dvr_lanes8(r, k_lo, k_hi, stats);
+      if (wide_ && skipping_) {
+        if (widest_ && !shade_) return cast_dvr_lanes16(r, k_lo, k_hi, stats);
+        return cast_dvr_lanes8(r, k_lo, k_hi, stats);
+      }
 #endif
       return cast_dvr_lanes(r, k_lo, k_hi, stats);
     }

@@ -80,6 +80,11 @@ class BlockCaster {
   bool wide_lanes() const { return wide_; }
   void use_wide_lanes(bool on) { wide_ = on && wide_available(); }
   static bool wide_available();
+  // Whether unshaded dvr rays with wide lanes go sixteen samples at a time (AVX-512 F, when the
+  // processor has it; the default) rather than eight. The same bits either way.
+  bool widest_lanes() const { return widest_; }
+  void use_widest_lanes(bool on) { widest_ = on && widest_available(); }
+  static bool widest_available();
   const RenderSettings& settings() const { return settings_; }
   const GridInfo& grid() const { return voxels_.grid(); }
 
@@ -130,6 +135,10 @@ class BlockCaster {
   // Defined in dvr_kernels_avx2.cpp, compiled for AVX2: call only when wide_available().
   Rgba cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                        RenderStats& stats) const;
+  // cast_dvr_lanes8 unshaded with sixteen samples per register; room for 16 more. Defined in
+  // dvr_kernels_avx512.cpp, compiled for AVX-512 F: call only when widest_available().
+  Rgba cast_dvr_lanes16(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
+                        RenderStats& stats) const;
 #endif
   // Adds the surface crossed between samples k-1 (value prev, read when prev_known, else read
   // here) and k (value v) to acc, counting one shading in stats; true when that ends the ray
@@ -177,6 +186,7 @@ class BlockCaster {
   // at any brick stays inside.
   std::vector<std::uint8_t> brick_skip_;
   bool wide_ = false;
+  bool widest_ = false;
   std::vector<glm::ivec3> counts_;
   int bricks_x_ = 0, bricks_y_ = 0;    // level-0 node counts
   glm::ivec3 lo_{0};                   // the octree's (and the block's) voxel box lo

@@ -4,12 +4,19 @@ deltacast_add_unit_test(NAME render_test
   LIBS deltacast::render deltacast::volume)
 # The octree test checks the caster's internal fast sampler against VoxelBlock.
 target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/src/render)
-# The eight-lane kernel's object, compiled for AVX2, shares no code with the others through the
-# linker (src/render/CMakeLists.txt).
-get_source_file_property(avx2_options ${PROJECT_SOURCE_DIR}/src/render/dvr_kernels_avx2.cpp
-                         TARGET_DIRECTORY deltacast_render COMPILE_OPTIONS)
-if(avx2_options MATCHES "-mavx2" AND CMAKE_NM)
-  add_test(NAME render_avx2_object
-           COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:deltacast_render>"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/avx2_object_check.cmake)
-endif()
+# The eight- and sixteen-lane kernels' objects, compiled for AVX2 and AVX-512, share no code with
+# the others through the linker (src/render/CMakeLists.txt).
+foreach(kernel IN ITEMS "avx2;avx2;cast_dvr_lanes8" "avx512;avx512f;cast_dvr_lanes16")
+  list(GET kernel 0 isa)
+  list(GET kernel 1 flag)
+  list(GET kernel 2 symbol)
+  get_source_file_property(kernel_options
+                           ${PROJECT_SOURCE_DIR}/src/render/dvr_kernels_${isa}.cpp
+                           TARGET_DIRECTORY deltacast_render COMPILE_OPTIONS)
+  if(kernel_options MATCHES "-m${flag}" AND CMAKE_NM)
+    add_test(NAME render_${isa}_object
+             COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:deltacast_render>"
+                     -DSOURCE=dvr_kernels_${isa} -DSYMBOL=${symbol}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/kernel_object_check.cmake)
+  endif()
+endforeach()

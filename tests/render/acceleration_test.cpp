@@ -307,14 +307,14 @@ TEST(ContributionMask, EveryThreadCountGivesTheSameMask) {
   EXPECT_GT(marked, 1000);
 }
 
-// The eight-lane (AVX2) and four-lane (SSE2) dvr loops take the same samples and give the same
-// bits, for the whole volume and for blocks with ghosts.
+// The sixteen-lane (AVX-512, unshaded), eight-lane (AVX2) and four-lane (SSE2) dvr loops take the
+// same samples and give the same bits, for the whole volume and for blocks with ghosts.
 TEST(WideLanes, EightAndFourLanesGiveBitIdenticalRays) {
   if (!detail::BlockCaster::wide_available()) GTEST_SKIP() << "no AVX2 on this processor";
   const GridInfo grid = unit_cube_grid({37, 29, 23});
   const GaussianField field = default_gaussian_field();
   const BlockGrid blocks = make_block_grid(grid.dims, {2, 2, 1});
-  std::uint64_t rays = 0;
+  std::uint64_t rays = 0, widest_rays = 0;
   for (const View& view : views(grid, 44, 36)) {
     const Camera camera(view.spec);
     for (Case c : cases(1.0f)) {
@@ -328,8 +328,9 @@ TEST(WideLanes, EightAndFourLanesGiveBitIdenticalRays) {
         ASSERT_TRUE(caster.wide_lanes());
         for (int y = 0; y < camera.height_px(); ++y) {
           for (int x = 0; x < camera.width_px(); ++x) {
-            RenderStats wide_stats, narrow_stats;
+            RenderStats wide_stats, narrow_stats, widest_stats;
             caster.use_wide_lanes(true);
+            caster.use_widest_lanes(false);
             const Rgba wide = caster.cast(camera.ray(x, y), wide_stats);
             caster.use_wide_lanes(false);
             const Rgba narrow = caster.cast(camera.ray(x, y), narrow_stats);
@@ -337,12 +338,24 @@ TEST(WideLanes, EightAndFourLanesGiveBitIdenticalRays) {
                 << view.name << ", " << c.name << ", block " << b << ", pixel " << x << "," << y;
             ASSERT_EQ(wide_stats.samples, narrow_stats.samples);
             rays += wide_stats.rays;
+            if (!detail::BlockCaster::widest_available()) continue;
+            caster.use_wide_lanes(true);
+            caster.use_widest_lanes(true);
+            const Rgba widest = caster.cast(camera.ray(x, y), widest_stats);
+            ASSERT_EQ(std::memcmp(&widest, &narrow, sizeof(Rgba)), 0)
+                << "16 lanes, " << view.name << ", " << c.name << ", block " << b << ", pixel " << x
+                << "," << y;
+            ASSERT_EQ(widest_stats.samples, narrow_stats.samples);
+            widest_rays += widest_stats.rays;
           }
         }
       }
     }
   }
   EXPECT_GT(rays, 10000u);
+  if (detail::BlockCaster::widest_available()) {
+    EXPECT_GT(widest_rays, 10000u);
+  }
 }
 
 TEST(RenderSettings, RefusesBadThreadCountAndLattice) {
