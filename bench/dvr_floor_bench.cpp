@@ -1,7 +1,8 @@
 // The dvr sample loop against its floor (Google Benchmark): ns per sample taken for the caster's
-// eight- and four-lane kernels on a block that stays in the core's cache, beside packet kernels
-// (rays across lanes, dvr_floor.h) that do the same operations per sample and so give the same
-// colours bit for bit (each benchmark's `differ` counter: rays whose RGBA is not the caster's).
+// sixteen-, eight- and four-lane kernels (and sixteen lanes two rays at a time) on a block that
+// stays in the core's cache, beside packet kernels (rays across lanes, dvr_floor.h) that do the
+// same operations per sample and so give the same colours bit for bit (each benchmark's `differ`
+// counter: rays whose RGBA is not the caster's).
 //
 //   dvr_floor_bench [benchmark flags]
 //
@@ -12,6 +13,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -171,6 +173,34 @@ void BM_CasterLanes16(benchmark::State& state) {
   caster(state, *floor_scene().widest);
 }
 BENCHMARK(BM_CasterLanes16);
+
+// The same, the rays cast two at a time (BlockCaster::cast_pair), as the renderer casts a row.
+void BM_CasterPairs16(benchmark::State& state) {
+  if (!detail::BlockCaster::widest_available()) {
+    state.SkipWithError("no AVX-512 F here");
+    return;
+  }
+  const Floor& s = floor_scene();
+  RenderStats stats;
+  std::vector<float> rgba(4 * s.rays.size() + 4);
+  const glm::vec2 all(-std::numeric_limits<float>::infinity(),
+                      std::numeric_limits<float>::infinity());
+  for (auto _ : state) {
+    for (std::size_t i = 0; i + 1 < s.rays.size(); i += 2) {
+      Rgba a, b;
+      s.widest->cast_pair(s.rays[i], all, s.rays[i + 1], all, stats, &a, &b);
+      std::memcpy(&rgba[4 * i], &a, sizeof a);
+      std::memcpy(&rgba[4 * i + 4], &b, sizeof b);
+    }
+    if (s.rays.size() % 2 != 0) {
+      const Rgba v = s.widest->cast(s.rays.back(), stats);
+      std::memcpy(&rgba[4 * (s.rays.size() - 1)], &v, sizeof v);
+    }
+    benchmark::DoNotOptimize(rgba.data());
+  }
+  report(state, stats.samples, differing(rgba));
+}
+BENCHMARK(BM_CasterPairs16);
 
 void BM_CasterLanes8(benchmark::State& state) {
   if (!detail::BlockCaster::wide_available()) {

@@ -65,10 +65,11 @@ bool BlockCaster::widest_available() {
 #endif
 }
 
-Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats, glm::vec2 depths) const {
-  RaySetup r;
-  if (!setup_ray(ray, voxels_.grid(), dt_, &r)) return {};
-  if (!(depths.x <= depths.y)) return {};
+bool BlockCaster::find_samples(const Ray& ray, glm::vec2 depths, RaySetup* out, std::int64_t* k_lo,
+                               std::int64_t* k_hi) const {
+  RaySetup& r = *out;
+  if (!setup_ray(ray, voxels_.grid(), dt_, &r)) return false;
+  if (!(depths.x <= depths.y)) return false;
   // The samples to visit: within the depths, if given, and owned (decided from their float
   // positions, sample_range.h). A sample whose computed position lies in a node is within rounding
   // of the ray's point at its t, so its t is within the node's depth range but for that rounding,
@@ -79,24 +80,36 @@ Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats, glm::vec2 depths) con
     const double first = std::floor((static_cast<double>(depths.x) - static_cast<double>(r.t0)) /
                                     static_cast<double>(r.dt)) -
                          2.0;
-    if (first > static_cast<double>(to)) return {};
+    if (first > static_cast<double>(to)) return false;
     if (first > 0.0) from = static_cast<std::int64_t>(first);
   }
   if (std::isfinite(depths.y)) {
     const double last = std::ceil((static_cast<double>(depths.y) - static_cast<double>(r.t0)) /
                                   static_cast<double>(r.dt)) +
                         2.0;
-    if (last < static_cast<double>(from)) return {};
+    if (last < static_cast<double>(from)) return false;
     if (last < static_cast<double>(to)) to = static_cast<std::int64_t>(last);
   }
   const SampleRun run = owned_samples(r, box_lo_, box_hi_, from, to);
-  if (run.empty()) return {};
-  const std::int64_t k_lo = run.begin, k_hi = run.end - 1;
+  if (run.empty()) return false;
+  *k_lo = run.begin;
+  *k_hi = run.end - 1;
+  return true;
+}
+
+// cast_dvr_lanes holds sample indices in 32 bits.
+constexpr std::int64_t kLaneLimit = std::numeric_limits<std::int32_t>::max() - 16;
+
+bool BlockCaster::widest_run(std::int64_t k_lo, std::int64_t k_hi) const {
+  return DELTACAST_WIDE_LANES && settings_.mode == RenderMode::Dvr && !shade_ && wide_ && widest_ &&
+         skipping_ && sampler_.quads() && k_lo >= -kLaneLimit && k_hi <= kLaneLimit;
+}
+
+Rgba BlockCaster::cast_run(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
+                           RenderStats& stats) const {
   ++stats.rays;
   if (settings_.mode == RenderMode::Dvr) {
-    // cast_dvr_lanes holds sample indices in 32 bits.
-    constexpr std::int64_t kLimit = std::numeric_limits<std::int32_t>::max() - 16;
-    if (sampler_.quads() && k_lo >= -kLimit && k_hi <= kLimit) {
+    if (sampler_.quads() && k_lo >= -kLaneLimit && k_hi <= kLaneLimit) {
 #if DELTACAST_WIDE_LANES
       if (wide_ && skipping_) {
         if (widest_ && !shade_) return cast_dvr_lanes16(r, k_lo, k_hi, stats);
@@ -110,6 +123,30 @@ Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats, glm::vec2 depths) con
   }
   return settings_.mode == RenderMode::Dvr ? cast_dvr(r, k_lo, k_hi, stats)
                                            : cast_iso(r, k_lo, k_hi, stats);
+}
+
+Rgba BlockCaster::cast(const Ray& ray, RenderStats& stats, glm::vec2 depths) const {
+  RaySetup r;
+  std::int64_t k_lo = 0, k_hi = 0;
+  if (!find_samples(ray, depths, &r, &k_lo, &k_hi)) return {};
+  return cast_run(r, k_lo, k_hi, stats);
+}
+
+void BlockCaster::cast_pair(const Ray& a, glm::vec2 depths_a, const Ray& b, glm::vec2 depths_b,
+                            RenderStats& stats, Rgba* out_a, Rgba* out_b) const {
+  RaySetup ra, rb;
+  std::int64_t a_lo = 0, a_hi = 0, b_lo = 0, b_hi = 0;
+  const bool has_a = find_samples(a, depths_a, &ra, &a_lo, &a_hi);
+  const bool has_b = find_samples(b, depths_b, &rb, &b_lo, &b_hi);
+#if DELTACAST_WIDE_LANES
+  if (has_a && has_b && widest_run(a_lo, a_hi) && widest_run(b_lo, b_hi)) {
+    stats.rays += 2;
+    cast_dvr_lanes16_pair(ra, a_lo, a_hi, rb, b_lo, b_hi, stats, out_a, out_b);
+    return;
+  }
+#endif
+  *out_a = has_a ? cast_run(ra, a_lo, a_hi, stats) : Rgba{};
+  *out_b = has_b ? cast_run(rb, b_lo, b_hi, stats) : Rgba{};
 }
 
 }  // namespace deltacast::detail

@@ -52,6 +52,12 @@ inline bool inside(const glm::vec3& u, const glm::vec3& lo, const glm::vec3& hi)
 #define DELTACAST_WIDE_LANES 0
 #endif
 
+#if DELTACAST_WIDE_LANES
+// The sixteen-lane kernel's registers and one ray's walk (dvr_kernels_avx512.cpp).
+struct Block16;
+struct Walk16;
+#endif
+
 class BlockCaster {
  public:
   // `octree` may be null when settings.octree and settings.adaptive are both off.
@@ -66,6 +72,12 @@ class BlockCaster {
   Rgba cast(const Ray& ray, RenderStats& stats,
             glm::vec2 depths = glm::vec2(-std::numeric_limits<float>::infinity(),
                                          std::numeric_limits<float>::infinity())) const;
+
+  // cast() of two rays, a's colour in *out_a and b's in *out_b, the same bits and counts: unshaded
+  // dvr rays that both go sixteen samples at a time are cast together, their batches'
+  // accumulations interleaved so that the two in-order chains overlap.
+  void cast_pair(const Ray& a, glm::vec2 depths_a, const Ray& b, glm::vec2 depths_b,
+                 RenderStats& stats, Rgba* out_a, Rgba* out_b) const;
 
   // Per octree node (MinMaxOctree::node_offset order): 0 when a sample in it may contribute;
   // otherwise dvr: kSkipTransparent; iso: kSkipBelow (max < iso) or kSkipAbove (min >= iso).
@@ -117,6 +129,13 @@ class BlockCaster {
     return static_cast<std::size_t>(bx + bricks_x_ * (by + bricks_y_ * bz));
   }
   std::uint8_t brick_flag(__m128i brick) const { return skip_[brick_index(brick)]; }
+  // The ray's samples to visit (cast's depths, owned): false when there are none.
+  bool find_samples(const Ray& ray, glm::vec2 depths, RaySetup* r, std::int64_t* k_lo,
+                    std::int64_t* k_hi) const;
+  // cast() of the run [k_lo, k_hi] of a set-up ray, by the kernel for the mode and the lanes.
+  Rgba cast_run(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi, RenderStats& stats) const;
+  // Whether cast_run takes the run to cast_dvr_lanes16.
+  bool widest_run(std::int64_t k_lo, std::int64_t k_hi) const;
   // The same loops as cast_dvr and cast_iso, in vector registers, with the brick's skip flag
   // looked up only when a sample enters another brick. cast_dvr_lanes requires
   // sampler_.quads() and k_lo, k_hi within 32 bits with room for 4 more; cast_iso_lanes
@@ -139,6 +158,16 @@ class BlockCaster {
   // dvr_kernels_avx512.cpp, compiled for AVX-512 F: call only when widest_available().
   Rgba cast_dvr_lanes16(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                         RenderStats& stats) const;
+  // cast_dvr_lanes16's parts (dvr_kernels_avx512.cpp): the block's registers; one batch of a
+  // walk, accumulated, and the step past it (step16: past the `taken` samples, then past the skip
+  // that follows the batch), each false when the ray is done.
+  Block16 block16() const;
+  bool walk16(const Block16& b, const RaySetup& r, Walk16* w) const;
+  bool step16(const RaySetup& r, Walk16* w, int taken, bool done) const;
+  // cast_dvr_lanes16 of two rays at once (cast_pair), each with the same bits and counts.
+  void cast_dvr_lanes16_pair(const RaySetup& a, std::int64_t a_lo, std::int64_t a_hi,
+                             const RaySetup& b, std::int64_t b_lo, std::int64_t b_hi,
+                             RenderStats& stats, Rgba* out_a, Rgba* out_b) const;
 #endif
   // Adds the surface crossed between samples k-1 (value prev, read when prev_known, else read
   // here) and k (value v) to acc, counting one shading in stats; true when that ends the ray

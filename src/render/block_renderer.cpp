@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -65,6 +66,10 @@ constexpr int kRowsPerTake = 2;
 // its cache (rows dealt out one at a time left each core's cache holding the whole frame's
 // bricks). With `mask`, pixels it leaves unmarked are not cast: their rays are exactly empty, and
 // the image already holds zero there.
+// The depths of a pixel without a mask: all of the ray.
+constexpr glm::vec2 kAllDepths(-std::numeric_limits<float>::infinity(),
+                               std::numeric_limits<float>::infinity());
+
 void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
                const detail::ContributionMask* mask, int threads, Image& image,
                RenderStats& stats) {
@@ -90,11 +95,23 @@ void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
       for (int y0 = band.next.fetch_add(kRowsPerTake); y0 < band.end;
            y0 = band.next.fetch_add(kRowsPerTake)) {
         for (int y = y0; y < std::min(y0 + kRowsPerTake, band.end); ++y) {
+          // The row's pixels to cast two at a time (BlockCaster::cast_pair: the same colours as
+          // one at a time), the last one alone.
+          const auto depths = [&](int x) { return mask ? mask->depths(x, y) : kAllDepths; };
+          int waiting = -1;
           for (int x = rect.x0; x < rect.x1; ++x) {
             if (mask && !mask->marked(x, y)) continue;
-            image.at(x, y) = mask ? caster.cast(camera.ray(x, y), local, mask->depths(x, y))
-                                  : caster.cast(camera.ray(x, y), local);
             ++local.rays_cast;
+            if (waiting < 0) {
+              waiting = x;
+              continue;
+            }
+            caster.cast_pair(camera.ray(waiting, y), depths(waiting), camera.ray(x, y), depths(x),
+                             local, &image.at(waiting, y), &image.at(x, y));
+            waiting = -1;
+          }
+          if (waiting >= 0) {
+            image.at(waiting, y) = caster.cast(camera.ray(waiting, y), local, depths(waiting));
           }
         }
       }

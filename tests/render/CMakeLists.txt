@@ -6,17 +6,19 @@ deltacast_add_unit_test(NAME render_test
 target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/src/render)
 # The eight- and sixteen-lane kernels' objects, compiled for AVX2 and AVX-512, share no code with
 # the others through the linker (src/render/CMakeLists.txt).
-foreach(kernel IN ITEMS "avx2;avx2;cast_dvr_lanes8" "avx512;avx512f;cast_dvr_lanes16")
+foreach(kernel IN ITEMS "avx2;avx2;cast_dvr_lanes8;1"
+                        "avx512;avx512f;cast_dvr_lanes16|cast_dvr_lanes16_pair|block16|walk16|step16;5")
   list(GET kernel 0 isa)
   list(GET kernel 1 flag)
-  list(GET kernel 2 symbol)
+  list(GET kernel 2 symbols)
+  list(GET kernel 3 count)
   get_source_file_property(kernel_options
                            ${PROJECT_SOURCE_DIR}/src/render/dvr_kernels_${isa}.cpp
                            TARGET_DIRECTORY deltacast_render COMPILE_OPTIONS)
   if(kernel_options MATCHES "-m${flag}" AND CMAKE_NM)
     add_test(NAME render_${isa}_object
              COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:deltacast_render>"
-                     -DSOURCE=dvr_kernels_${isa} -DSYMBOL=${symbol}
+                     -DSOURCE=dvr_kernels_${isa} "-DSYMBOLS=${symbols}" -DCOUNT=${count}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/kernel_object_check.cmake)
   endif()
 endforeach()

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include "deltacast/block_decomposition.h"
@@ -356,6 +357,54 @@ TEST(WideLanes, EightAndFourLanesGiveBitIdenticalRays) {
   if (detail::BlockCaster::widest_available()) {
     EXPECT_GT(widest_rays, 10000u);
   }
+}
+
+// Two rays cast together (cast_pair: the sixteen-lane kernel's interleaved walks, where it
+// applies) give each ray's colour and samples as cast alone: neighbours, rays far apart, rays that
+// miss, with and without depths, every dvr case, for the whole volume and for blocks with ghosts.
+TEST(WideLanes, RaysCastInPairsGiveTheirOwnBits) {
+  const GridInfo grid = unit_cube_grid({37, 29, 23});
+  const GaussianField field = default_gaussian_field();
+  const BlockGrid blocks = make_block_grid(grid.dims, {2, 2, 1});
+  std::uint64_t rays = 0;
+  for (const View& view : views(grid, 30, 26)) {
+    const Camera camera(view.spec);
+    const int w = camera.width_px(), h = camera.height_px();
+    for (Case c : cases(1.0f)) {
+      if (c.settings.mode != RenderMode::Dvr) continue;
+      for (int b = -1; b < blocks.block_count(); ++b) {
+        const Box3i owned = b < 0 ? Box3i{glm::ivec3(0), grid.dims} : blocks.owned(b);
+        const Box3i stored = b < 0 ? owned : blocks.stored(b, ghost_voxels(c.settings));
+        const VoxelBlock part(grid, stored, sample_field(field, grid, stored));
+        const MinMaxOctree octree(part);
+        const detail::BlockCaster caster(part, &octree, owned, c.settings);
+        for (int y = 0; y < h; ++y) {
+          for (int x = 0; x < w; ++x) {
+            const int px = (x + 1) % w, py = x % 3 == 0 ? h - 1 - y : y;  // a neighbour or not
+            const glm::vec2 depths = x % 4 == 1 ? glm::vec2(1.0f, 2.5f)
+                                                : glm::vec2(-std::numeric_limits<float>::infinity(),
+                                                            std::numeric_limits<float>::infinity());
+            RenderStats alone, paired;
+            const Rgba a = caster.cast(camera.ray(x, y), alone, depths);
+            const Rgba p = caster.cast(camera.ray(px, py), alone);
+            Rgba pa, pp;
+            caster.cast_pair(camera.ray(x, y), depths, camera.ray(px, py),
+                             glm::vec2(-std::numeric_limits<float>::infinity(),
+                                       std::numeric_limits<float>::infinity()),
+                             paired, &pa, &pp);
+            ASSERT_EQ(std::memcmp(&a, &pa, sizeof(Rgba)), 0)
+                << view.name << ", " << c.name << ", block " << b << ", pixel " << x << "," << y;
+            ASSERT_EQ(std::memcmp(&p, &pp, sizeof(Rgba)), 0)
+                << view.name << ", " << c.name << ", block " << b << ", pixel " << px << "," << py;
+            ASSERT_EQ(alone.samples, paired.samples);
+            ASSERT_EQ(alone.rays, paired.rays);
+            rays += paired.rays;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(rays, 10000u);
 }
 
 TEST(RenderSettings, RefusesBadThreadCountAndLattice) {

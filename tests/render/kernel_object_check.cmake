@@ -2,10 +2,10 @@
 # -mavx2, dvr_kernels_avx512.cpp with -mavx512f) must define no code the linker may take in place
 # of another object's: a weak (inline or template) function it emits out of line would be encoded
 # for that instruction set, and a binary linking that copy would fault on processors without it
-# wherever the function is called. Passes when the object's only external code symbol is SYMBOL
-# and it has no weak code symbols.
+# wherever the function is called. Passes when the object's external code symbols are COUNT
+# BlockCaster members matching SYMBOLS (a regular expression) and it has no weak code symbols.
 #   cmake -DNM=<nm> -DOBJECTS=<the library's objects, ;-separated> -DSOURCE=<file name stem>
-#         -DSYMBOL=<the one member it defines> -P kernel_object_check.cmake
+#         -DSYMBOLS=<the members it defines> -DCOUNT=<how many> -P kernel_object_check.cmake
 set(object "")
 foreach(o IN LISTS OBJECTS)
   if(o MATCHES "${SOURCE}\\.cpp\\.o(bj)?$")
@@ -26,13 +26,13 @@ foreach(line IN LISTS lines)
   if(line MATCHES " W ")
     message(FATAL_ERROR "weak code in ${object}: ${line}")
   elseif(line MATCHES " T ")
-    if(NOT line MATCHES "BlockCaster::${SYMBOL}")
-      message(FATAL_ERROR "${object} defines more than ${SYMBOL}: ${line}")
+    if(NOT line MATCHES "BlockCaster::(${SYMBOLS})\\(")
+      message(FATAL_ERROR "${object} defines more than ${SYMBOLS}: ${line}")
     endif()
     math(EXPR exported "${exported} + 1")
   endif()
 endforeach()
-if(NOT exported EQUAL 1)
-  message(FATAL_ERROR "${object} defines ${exported} external functions, not 1")
+if(NOT exported EQUAL COUNT)
+  message(FATAL_ERROR "${object} defines ${exported} external functions, not ${COUNT}")
 endif()
-message(STATUS "${object}: ${SYMBOL} alone, no weak code")
+message(STATUS "${object}: ${SYMBOLS} alone, no weak code")
