@@ -35,12 +35,13 @@ struct Floor {
   VoxelBlock voxels;
   MinMaxOctree octree;
   RenderSettings settings;
-  std::unique_ptr<detail::BlockCaster> widest, wide, narrow;
+  std::unique_ptr<detail::BlockCaster> widest, wide, narrow, shaded_wide, shaded_narrow;
   StepTable table;
   std::vector<Ray> rays;  // those with samples in the block
   FloorRays soa;
   FloorBlock block;
   std::vector<float> caster_rgba;  // the eight-lane caster's colour per ray
+  std::vector<float> shaded_rgba;  // the same, shaded, four lanes
 };
 
 const Floor& floor_scene() {
@@ -72,6 +73,11 @@ const Floor& floor_scene() {
     s->wide->use_widest_lanes(false);
     s->narrow = std::make_unique<detail::BlockCaster>(s->voxels, &s->octree, s->all, s->settings);
     s->narrow->use_wide_lanes(false);
+    RenderSettings shaded = s->settings;
+    shaded.shade = true;
+    s->shaded_wide = std::make_unique<detail::BlockCaster>(s->voxels, &s->octree, s->all, shaded);
+    s->shaded_narrow = std::make_unique<detail::BlockCaster>(s->voxels, &s->octree, s->all, shaded);
+    s->shaded_narrow->use_wide_lanes(false);
     const float dt = step_world(s->grid, s->settings);
     s->table = StepTable(s->settings.tf, dt, opacity_unit_world(s->grid, s->settings));
     const glm::vec3 centre = 0.5f * (s->grid.world_box().lo + s->grid.world_box().hi);
@@ -125,6 +131,8 @@ const Floor& floor_scene() {
     for (const Ray& ray : s->rays) {
       const Rgba c = s->wide->cast(ray, stats);
       s->caster_rgba.insert(s->caster_rgba.end(), {c.r, c.g, c.b, c.a});
+      const Rgba lit = s->shaded_narrow->cast(ray, stats);
+      s->shaded_rgba.insert(s->shaded_rgba.end(), {lit.r, lit.g, lit.b, lit.a});
     }
     return s;
   }();
@@ -140,17 +148,19 @@ void report(benchmark::State& state, std::uint64_t samples, double differ) {
   state.counters["differ"] = differ;
 }
 
-// The rays whose colour is not the eight-lane caster's, bit for bit.
-double differing(const std::vector<float>& rgba) {
+// The rays whose colour is not the reference's (by default the eight-lane caster's), bit for bit.
+double differing(const std::vector<float>& rgba, const std::vector<float>* reference = nullptr) {
   const Floor& s = floor_scene();
+  const std::vector<float>& ref = reference ? *reference : s.caster_rgba;
   int n = 0;
   for (std::size_t i = 0; i < s.rays.size(); ++i) {
-    n += std::memcmp(&rgba[4 * i], &s.caster_rgba[4 * i], 4 * sizeof(float)) != 0;
+    n += std::memcmp(&rgba[4 * i], &ref[4 * i], 4 * sizeof(float)) != 0;
   }
   return n;
 }
 
-void caster(benchmark::State& state, const detail::BlockCaster& c) {
+void caster(benchmark::State& state, const detail::BlockCaster& c,
+            const std::vector<float>* reference = nullptr) {
   const Floor& s = floor_scene();
   RenderStats stats;
   std::vector<float> rgba(4 * s.rays.size());
@@ -161,7 +171,7 @@ void caster(benchmark::State& state, const detail::BlockCaster& c) {
     }
     benchmark::DoNotOptimize(rgba.data());
   }
-  report(state, stats.samples, differing(rgba));
+  report(state, stats.samples, differing(rgba, reference));
 }
 
 // The caster's kernels, each ray through cast() (its set-up and run included).
@@ -215,6 +225,22 @@ void BM_CasterLanes4(benchmark::State& state) {
   caster(state, *floor_scene().narrow);
 }
 BENCHMARK(BM_CasterLanes4);
+
+// Shaded dvr (every sample here has some opacity, so every one is lit), against the four-lane
+// shaded caster's colours.
+void BM_CasterShadedLanes8(benchmark::State& state) {
+  if (!detail::BlockCaster::wide_available()) {
+    state.SkipWithError("no AVX2 here");
+    return;
+  }
+  caster(state, *floor_scene().shaded_wide, &floor_scene().shaded_rgba);
+}
+BENCHMARK(BM_CasterShadedLanes8);
+
+void BM_CasterShadedLanes4(benchmark::State& state) {
+  caster(state, *floor_scene().shaded_narrow, &floor_scene().shaded_rgba);
+}
+BENCHMARK(BM_CasterShadedLanes4);
 
 template <std::uint64_t (*Kernel)(const FloorBlock&, const FloorRays&, float*)>
 void packets(benchmark::State& state, bool available) {
