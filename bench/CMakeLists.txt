@@ -11,8 +11,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND
    CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_executable(dvr_floor_bench dvr_floor_bench.cpp dvr_floor_avx2.cpp dvr_floor_avx512.cpp)
   set_source_files_properties(dvr_floor_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+  # AVX-512 F includes FMA: -ffp-contract=off (deltacast_float) keeps multiplies and adds apart.
   set_source_files_properties(dvr_floor_avx512.cpp PROPERTIES COMPILE_OPTIONS
-                              "-mavx512f;-mavx512dq;-mno-fma")
+                              "-mavx512f;-mavx512dq")
   target_link_libraries(dvr_floor_bench PRIVATE deltacast::render deltacast::volume
                                                 benchmark::benchmark)
   target_include_directories(dvr_floor_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/render)

@@ -1,5 +1,5 @@
 // The packet floor kernel for AVX-512 (dvr_floor.h): sixteen rays a packet, compiled with
-// -mavx512f -mavx512dq -mno-fma (bench/CMakeLists.txt) and called only where the processor has
+// -mavx512f -mavx512dq (bench/CMakeLists.txt) and called only where the processor has
 // AVX-512 F and DQ.
 // GCC 12's AVX-512 intrinsics start many results from an undefined register, which it then
 // reports as (maybe) uninitialized.
