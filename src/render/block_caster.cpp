@@ -100,9 +100,9 @@ bool BlockCaster::find_samples(const Ray& ray, glm::vec2 depths, RaySetup* out, 
 // cast_dvr_lanes holds sample indices in 32 bits.
 constexpr std::int64_t kLaneLimit = std::numeric_limits<std::int32_t>::max() - 16;
 
-bool BlockCaster::widest_run(std::int64_t k_lo, std::int64_t k_hi) const {
-  return DELTACAST_WIDE_LANES && settings_.mode == RenderMode::Dvr && !shade_ && wide_ && widest_ &&
-         skipping_ && sampler_.quads() && k_lo >= -kLaneLimit && k_hi <= kLaneLimit;
+bool BlockCaster::wide_run(std::int64_t k_lo, std::int64_t k_hi) const {
+  return DELTACAST_WIDE_LANES && settings_.mode == RenderMode::Dvr && wide_ && skipping_ &&
+         sampler_.quads() && k_lo >= -kLaneLimit && k_hi <= kLaneLimit;
 }
 
 Rgba BlockCaster::cast_run(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
@@ -139,9 +139,13 @@ void BlockCaster::cast_pair(const Ray& a, glm::vec2 depths_a, const Ray& b, glm:
   const bool has_a = find_samples(a, depths_a, &ra, &a_lo, &a_hi);
   const bool has_b = find_samples(b, depths_b, &rb, &b_lo, &b_hi);
 #if DELTACAST_WIDE_LANES
-  if (has_a && has_b && widest_run(a_lo, a_hi) && widest_run(b_lo, b_hi)) {
+  if (has_a && has_b && wide_run(a_lo, a_hi) && wide_run(b_lo, b_hi)) {
     stats.rays += 2;
-    cast_dvr_lanes16_pair(ra, a_lo, a_hi, rb, b_lo, b_hi, stats, out_a, out_b);
+    if (widest_ && !shade_) {
+      cast_dvr_lanes16_pair(ra, a_lo, a_hi, rb, b_lo, b_hi, stats, out_a, out_b);
+    } else {
+      cast_dvr_lanes8_pair(ra, a_lo, a_hi, rb, b_lo, b_hi, stats, out_a, out_b);
+    }
     return;
   }
 #endif

@@ -53,7 +53,10 @@ inline bool inside(const glm::vec3& u, const glm::vec3& lo, const glm::vec3& hi)
 #endif
 
 #if DELTACAST_WIDE_LANES
-// The sixteen-lane kernel's registers and one ray's walk (dvr_kernels_avx512.cpp).
+// The eight- and sixteen-lane kernels' registers and one ray's walk (dvr_kernels_avx2.cpp,
+// dvr_kernels_avx512.cpp).
+struct Block8;
+struct Walk8;
 struct Block16;
 struct Walk16;
 #endif
@@ -73,9 +76,10 @@ class BlockCaster {
             glm::vec2 depths = glm::vec2(-std::numeric_limits<float>::infinity(),
                                          std::numeric_limits<float>::infinity())) const;
 
-  // cast() of two rays, a's colour in *out_a and b's in *out_b, the same bits and counts: unshaded
-  // dvr rays that both go sixteen samples at a time are cast together, their batches'
-  // accumulations interleaved so that the two in-order chains overlap.
+  // cast() of two rays, a's colour in *out_a and b's in *out_b, the same bits and counts: dvr rays
+  // that both go eight or sixteen samples at a time are cast together, a batch of each in turn
+  // (their gathers in flight together), unshaded sixteen-lane batches accumulated sample beside
+  // sample so that the two in-order chains overlap.
   void cast_pair(const Ray& a, glm::vec2 depths_a, const Ray& b, glm::vec2 depths_b,
                  RenderStats& stats, Rgba* out_a, Rgba* out_b) const;
 
@@ -134,8 +138,8 @@ class BlockCaster {
                     std::int64_t* k_hi) const;
   // cast() of the run [k_lo, k_hi] of a set-up ray, by the kernel for the mode and the lanes.
   Rgba cast_run(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi, RenderStats& stats) const;
-  // Whether cast_run takes the run to cast_dvr_lanes16.
-  bool widest_run(std::int64_t k_lo, std::int64_t k_hi) const;
+  // Whether cast_run takes the run to cast_dvr_lanes8 or cast_dvr_lanes16.
+  bool wide_run(std::int64_t k_lo, std::int64_t k_hi) const;
   // The same loops as cast_dvr and cast_iso, in vector registers, with the brick's skip flag
   // looked up only when a sample enters another brick. cast_dvr_lanes requires
   // sampler_.quads() and k_lo, k_hi within 32 bits with room for 4 more; cast_iso_lanes
@@ -154,6 +158,15 @@ class BlockCaster {
   // Defined in dvr_kernels_avx2.cpp, compiled for AVX2: call only when wide_available().
   Rgba cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                        RenderStats& stats) const;
+  // cast_dvr_lanes8 of two rays at once (cast_pair), each with the same bits and counts.
+  void cast_dvr_lanes8_pair(const RaySetup& a, std::int64_t a_lo, std::int64_t a_hi,
+                            const RaySetup& b, std::int64_t b_lo, std::int64_t b_hi,
+                            RenderStats& stats, Rgba* out_a, Rgba* out_b) const;
+  // cast_dvr_lanes8's parts (dvr_kernels_avx2.cpp): the block's registers and what a batch's
+  // accumulation reads; the step past a batch's taken samples and the skip after it, false when
+  // the ray is done.
+  Block8 block8() const;
+  bool step8(Walk8* w, int taken, bool done) const;
   // cast_dvr_lanes8 unshaded with sixteen samples per register; room for 16 more. Defined in
   // dvr_kernels_avx512.cpp, compiled for AVX-512 F: call only when widest_available().
   Rgba cast_dvr_lanes16(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,

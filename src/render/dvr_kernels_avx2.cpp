@@ -182,137 +182,272 @@ void dvr_light8(const Headlight8& h, __m256i nx, __m256i ny, __m256i nz, __m256 
 
 }  // namespace
 
+// What an eight-lane batch reads of the block and the table, in registers, for any ray.
+struct Block8 {
+  __m256 hi_x, hi_y, hi_z, cap_x, cap_y, cap_z, dts;
+  __m256i vlo_x, vlo_y, vlo_z, size_x, size_y, lo_x, lo_y, lo_z, bricks_x, bricks_y;
+  __m256 t_lo, t_scale, t_last;
+  __m256i clear_below;
+  const float* base;
+  std::int32_t dy, dz;
+  const int* flags;
+  // The step table's entries, the termination threshold and, shaded, what the lighting reads.
+  const float* entries;
+  float art;
+  bool shade;
+  CellSampler::Layout layout;
+  glm::ivec3 dims;
+  glm::vec3 half_inv_spacing;
+  const IsoSettings* iso;
+  float specular_floor;
+};
+
+// One ray's walk, eight samples a batch: its constants, where it stands (sample k, the
+// accumulated colour, the samples taken) and its batch at k: the leading m samples to accumulate,
+// their cells and fractions per lane (CellSampler::locate4, axis by axis, for the lighting), table
+// entries e and weights f, those in the table's leading zero stretch in `clear`, the brick flags
+// (kept when m < 8).
+struct Walk8 {
+  const RaySetup* ray;
+  __m256 ox, oy, oz, dx, dy, dz, t0s;
+  __m256i k_hi8;
+  std::int64_t k, k_hi;
+  __m128 acc;
+  std::uint64_t taken;
+  int m;
+  unsigned clear;
+  __m256i nx, ny, nz;
+  __m256 fx, fy, fz;
+  alignas(32) float f[8];
+  alignas(32) std::int32_t e[8];
+  alignas(32) std::int32_t fl[8];
+};
+
+namespace {
+
+#define DELTACAST_AVX2 [[gnu::always_inline]] inline
+
+DELTACAST_AVX2 void start_walk8(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi, Walk8* w) {
+  w->ray = &r;
+  w->ox = _mm256_set1_ps(r.origin4[0]);
+  w->oy = _mm256_set1_ps(r.origin4[1]);
+  w->oz = _mm256_set1_ps(r.origin4[2]);
+  w->dx = _mm256_set1_ps(r.dir4[0]);
+  w->dy = _mm256_set1_ps(r.dir4[1]);
+  w->dz = _mm256_set1_ps(r.dir4[2]);
+  w->t0s = _mm256_set1_ps(r.t0);
+  w->k_hi8 = _mm256_set1_epi32(static_cast<std::int32_t>(k_hi));
+  w->k = k_lo;
+  w->k_hi = k_hi;
+  w->acc = _mm_setzero_ps();
+  w->taken = 0;
+}
+
+// The batch at w->k: cast_dvr_lanes's operations per lane, eight lanes.
+DELTACAST_AVX2 void batch8(const Block8& b, Walk8* w) {
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i kj = _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(w->k)), lane);
+  const __m256i past = _mm256_cmpgt_epi32(kj, w->k_hi8);
+  const __m256i kc = _mm256_blendv_epi8(kj, w->k_hi8, past);
+  const __m256 t = _mm256_add_ps(w->t0s, _mm256_mul_ps(_mm256_cvtepi32_ps(kc), b.dts));
+  // CellSampler::locate4, axis by axis.
+  const __m256 ux = _mm256_add_ps(w->ox, _mm256_mul_ps(t, w->dx));
+  const __m256 uy = _mm256_add_ps(w->oy, _mm256_mul_ps(t, w->dy));
+  const __m256 uz = _mm256_add_ps(w->oz, _mm256_mul_ps(t, w->dz));
+  const __m256 cx = _mm256_min_ps(b.hi_x, _mm256_max_ps(zero, ux));
+  const __m256 cy = _mm256_min_ps(b.hi_y, _mm256_max_ps(zero, uy));
+  const __m256 cz = _mm256_min_ps(b.hi_z, _mm256_max_ps(zero, uz));
+  const __m256 ix = _mm256_min_ps(b.cap_x, _mm256_cvtepi32_ps(_mm256_cvttps_epi32(cx)));
+  const __m256 iy = _mm256_min_ps(b.cap_y, _mm256_cvtepi32_ps(_mm256_cvttps_epi32(cy)));
+  const __m256 iz = _mm256_min_ps(b.cap_z, _mm256_cvtepi32_ps(_mm256_cvttps_epi32(cz)));
+  w->fx = _mm256_sub_ps(cx, ix);
+  w->fy = _mm256_sub_ps(cy, iy);
+  w->fz = _mm256_sub_ps(cz, iz);
+  const __m256i nx = _mm256_cvttps_epi32(ix), ny = _mm256_cvttps_epi32(iy),
+                nz = _mm256_cvttps_epi32(iz);
+  w->nx = nx;
+  w->ny = ny;
+  w->nz = nz;
+  // Bit j: sample k + j is in the run and in a brick that may contribute.
+  const __m256i brick = _mm256_add_epi32(
+      _mm256_srai_epi32(_mm256_sub_epi32(nx, b.lo_x), MinMaxOctree::kBrickShift),
+      _mm256_mullo_epi32(
+          _mm256_add_epi32(
+              _mm256_srai_epi32(_mm256_sub_epi32(ny, b.lo_y), MinMaxOctree::kBrickShift),
+              _mm256_mullo_epi32(
+                  _mm256_srai_epi32(_mm256_sub_epi32(nz, b.lo_z), MinMaxOctree::kBrickShift),
+                  b.bricks_y)),
+          b.bricks_x));
+  const __m256i flag =
+      _mm256_and_si256(_mm256_i32gather_epi32(b.flags, brick, 1), _mm256_set1_epi32(0xff));
+  const unsigned open = static_cast<unsigned>(
+      _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(flag, _mm256_setzero_si256()))));
+  const unsigned keep =
+      open & ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(past))) & 0xffu;
+  w->m = __builtin_ctz(~keep);
+  if (w->m < 8) _mm256_store_si256(reinterpret_cast<__m256i*>(w->fl), flag);
+  if (w->m == 0) return;
+  // CellSampler::read4: the corner offset, the eight corners, x, then y, then z.
+  const __m256i at = _mm256_add_epi32(
+      _mm256_sub_epi32(nx, b.vlo_x),
+      _mm256_mullo_epi32(
+          _mm256_add_epi32(_mm256_sub_epi32(ny, b.vlo_y),
+                           _mm256_mullo_epi32(_mm256_sub_epi32(nz, b.vlo_z), b.size_y)),
+          b.size_x));
+  // Corners x and x + 1 are adjacent: each of the four rows in 64-bit pairs.
+  __m256 corner[8];
+  gather_pairs(b.base, at, &corner[0], &corner[1]);
+  gather_pairs(b.base + b.dy, at, &corner[2], &corner[3]);
+  gather_pairs(b.base + b.dz, at, &corner[4], &corner[5]);
+  gather_pairs(b.base + b.dz + b.dy, at, &corner[6], &corner[7]);
+  const __m256 value = trilinear8(corner, w->fx, w->fy, w->fz);
+  // StepTable::lookup's table position, clamped as StepTable::entry does.
+  __m256 x = _mm256_mul_ps(_mm256_sub_ps(value, b.t_lo), b.t_scale);
+  x = _mm256_min_ps(b.t_last, _mm256_max_ps(zero, x));
+  const __m256i xi = _mm256_cvttps_epi32(x);
+  w->clear = static_cast<unsigned>(
+      _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(b.clear_below, xi))));
+  _mm256_store_ps(w->f, _mm256_sub_ps(x, _mm256_cvtepi32_ps(xi)));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(w->e), xi);
+}
+
+// The accumulation of w's batch, each sample lit first when shading (dvr_light8, the lanes with
+// some opacity): the samples taken; *done set at the termination.
+DELTACAST_AVX2 int accumulate8(const Block8& b, Walk8* w, bool* done, RenderStats& stats) {
+  if (w->m == 0) return 0;
+  if (!b.shade) {
+    return accumulate_leading_unshaded(b.entries, w->e, w->f, w->m, w->clear, b.art, &w->acc, done);
+  }
+  alignas(32) float colour[8], specular[8];
+  // The lanes to light: those accumulated whose sample has some opacity (alpha as
+  // accumulate_leading interpolates it); often none, at the edges of what may contribute.
+  const unsigned lanes = seen_lanes(b.entries, w->e, w->f, w->m, w->clear);
+  if (lanes != 0) {
+    const Headlight8 headlight{b.layout,    b.dims, b.half_inv_spacing,
+                               w->ray->dir, *b.iso, b.specular_floor};
+    dvr_light8(headlight, w->nx, w->ny, w->nz, w->fx, w->fy, w->fz, lanes, colour, specular);
+  }
+  return accumulate_leading(
+      b.entries, w->e, w->f, w->m, w->clear, b.art, &w->acc, done, [&](int j, __m128 s) {
+        return lit_if_seen(s, stats, [&] { return LightTerms{colour[j], specular[j]}; });
+      });
+}
+
+Rgba colour_of(__m128 acc) {
+  alignas(16) float rgba[4];
+  _mm_store_ps(rgba, acc);
+  return {rgba[0], rgba[1], rgba[2], rgba[3]};
+}
+
+#undef DELTACAST_AVX2
+
+}  // namespace
+
+Block8 BlockCaster::block8() const {
+  const CellSampler::Layout& v = layout_;
+  Block8 b;
+  b.hi_x = _mm256_set1_ps(v.hi.x);
+  b.hi_y = _mm256_set1_ps(v.hi.y);
+  b.hi_z = _mm256_set1_ps(v.hi.z);
+  b.cap_x = _mm256_set1_ps(static_cast<float>(v.cap.x));
+  b.cap_y = _mm256_set1_ps(static_cast<float>(v.cap.y));
+  b.cap_z = _mm256_set1_ps(static_cast<float>(v.cap.z));
+  b.dts = _mm256_set1_ps(dt_);
+  b.vlo_x = _mm256_set1_epi32(v.lo.x);
+  b.vlo_y = _mm256_set1_epi32(v.lo.y);
+  b.vlo_z = _mm256_set1_epi32(v.lo.z);
+  b.size_x = _mm256_set1_epi32(v.size.x);
+  b.size_y = _mm256_set1_epi32(v.size.y);
+  b.lo_x = _mm256_set1_epi32(lo_.x);
+  b.lo_y = _mm256_set1_epi32(lo_.y);
+  b.lo_z = _mm256_set1_epi32(lo_.z);
+  b.bricks_x = _mm256_set1_epi32(bricks_x_);
+  b.bricks_y = _mm256_set1_epi32(bricks_y_);
+  b.t_lo = _mm256_set1_ps(table_.index_lo());
+  b.t_scale = _mm256_set1_ps(table_.index_scale());
+  b.t_last = _mm256_set1_ps(table_.index_last());
+  b.clear_below = _mm256_set1_epi32(table_.clear_below());
+  b.base = v.base;
+  b.dy = v.dy;
+  b.dz = v.dz;
+  b.flags = brick_flags_;
+  b.entries = table_entries_;
+  b.art = settings_.art_threshold;
+  b.shade = shade_;
+  b.layout = v;
+  b.dims = voxels_.grid().dims;
+  b.half_inv_spacing = half_inv_spacing_;
+  b.iso = &settings_.iso;
+  b.specular_floor = specular_floor_;
+  return b;
+}
+
+bool BlockCaster::step8(Walk8* w, int taken, bool done) const {
+  w->taken += static_cast<std::uint64_t>(taken);
+  w->k += taken;
+  if (done || w->k > w->k_hi) return false;
+  if (w->m < 8) {
+    // Sample k is in a brick that cannot contribute.
+    w->k = skip_end(*w->ray, w->k, w->k_hi, static_cast<std::uint8_t>(w->fl[w->m]));
+    if (w->k > w->k_hi) return false;
+  }
+  return true;
+}
+
 // cast_dvr_lanes with sample k + j in lane j of eight: the same operations per lane in the same
 // order (no fused multiply-add: this file is compiled for AVX2 alone, not FMA), the corner values
 // and the flags fetched by gathers. Only used with skipping on (the flags come from brick_skip_).
 Rgba BlockCaster::cast_dvr_lanes8(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi,
                                   RenderStats& stats) const {
-  const CellSampler::Layout& v = layout_;
-  const Headlight8 headlight{v,     voxels_.grid().dims, half_inv_spacing_,
-                             r.dir, settings_.iso,       specular_floor_};
-  const __m256 ox = _mm256_set1_ps(r.origin4[0]), oy = _mm256_set1_ps(r.origin4[1]),
-               oz = _mm256_set1_ps(r.origin4[2]);
-  const __m256 dx = _mm256_set1_ps(r.dir4[0]), dy = _mm256_set1_ps(r.dir4[1]),
-               dz = _mm256_set1_ps(r.dir4[2]);
-  const __m256 t0s = _mm256_set1_ps(r.t0), dts = _mm256_set1_ps(dt_);
-  const __m256 zero = _mm256_setzero_ps();
-  const __m256 hi_x = _mm256_set1_ps(v.hi.x), hi_y = _mm256_set1_ps(v.hi.y),
-               hi_z = _mm256_set1_ps(v.hi.z);
-  const __m256 cap_x = _mm256_set1_ps(static_cast<float>(v.cap.x)),
-               cap_y = _mm256_set1_ps(static_cast<float>(v.cap.y)),
-               cap_z = _mm256_set1_ps(static_cast<float>(v.cap.z));
-  const __m256i vlo_x = _mm256_set1_epi32(v.lo.x), vlo_y = _mm256_set1_epi32(v.lo.y),
-                vlo_z = _mm256_set1_epi32(v.lo.z);
-  const __m256i size_x = _mm256_set1_epi32(v.size.x), size_y = _mm256_set1_epi32(v.size.y);
-  const __m256i lo_x = _mm256_set1_epi32(lo_.x), lo_y = _mm256_set1_epi32(lo_.y),
-                lo_z = _mm256_set1_epi32(lo_.z);
-  const __m256i bricks_x = _mm256_set1_epi32(bricks_x_), bricks_y = _mm256_set1_epi32(bricks_y_);
-  const __m256i low_byte = _mm256_set1_epi32(0xff);
-  const __m256 t_lo = _mm256_set1_ps(table_.index_lo()),
-               t_scale = _mm256_set1_ps(table_.index_scale()),
-               t_last = _mm256_set1_ps(table_.index_last());
-  const float* base = v.base;
-  const int* flags = brick_flags_;
-  const __m256i clear_below = _mm256_set1_epi32(table_.clear_below());
-  const float art = settings_.art_threshold;
-  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const __m256i k_hi8 = _mm256_set1_epi32(static_cast<std::int32_t>(k_hi));
-  __m128 acc = _mm_setzero_ps();
-  std::uint64_t taken = 0;
-  std::int64_t k = k_lo;
-  for (;;) {
-    assert(inside(position(r, k), box_lo_, box_hi_));
-    const __m256i kj = _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(k)), lane);
-    const __m256i past = _mm256_cmpgt_epi32(kj, k_hi8);
-    const __m256i kc = _mm256_blendv_epi8(kj, k_hi8, past);
-    const __m256 t = _mm256_add_ps(t0s, _mm256_mul_ps(_mm256_cvtepi32_ps(kc), dts));
-    // CellSampler::locate4, axis by axis.
-    const __m256 ux = _mm256_add_ps(ox, _mm256_mul_ps(t, dx));
-    const __m256 uy = _mm256_add_ps(oy, _mm256_mul_ps(t, dy));
-    const __m256 uz = _mm256_add_ps(oz, _mm256_mul_ps(t, dz));
-    const __m256 cx = _mm256_min_ps(hi_x, _mm256_max_ps(zero, ux));
-    const __m256 cy = _mm256_min_ps(hi_y, _mm256_max_ps(zero, uy));
-    const __m256 cz = _mm256_min_ps(hi_z, _mm256_max_ps(zero, uz));
-    const __m256 ix = _mm256_min_ps(cap_x, _mm256_cvtepi32_ps(_mm256_cvttps_epi32(cx)));
-    const __m256 iy = _mm256_min_ps(cap_y, _mm256_cvtepi32_ps(_mm256_cvttps_epi32(cy)));
-    const __m256 iz = _mm256_min_ps(cap_z, _mm256_cvtepi32_ps(_mm256_cvttps_epi32(cz)));
-    const __m256 fx = _mm256_sub_ps(cx, ix), fy = _mm256_sub_ps(cy, iy), fz = _mm256_sub_ps(cz, iz);
-    const __m256i nx = _mm256_cvttps_epi32(ix), ny = _mm256_cvttps_epi32(iy),
-                  nz = _mm256_cvttps_epi32(iz);
-    // Bit j: sample k + j is in the run and in a brick that may contribute.
-    const __m256i brick = _mm256_add_epi32(
-        _mm256_srai_epi32(_mm256_sub_epi32(nx, lo_x), MinMaxOctree::kBrickShift),
-        _mm256_mullo_epi32(
-            _mm256_add_epi32(
-                _mm256_srai_epi32(_mm256_sub_epi32(ny, lo_y), MinMaxOctree::kBrickShift),
-                _mm256_mullo_epi32(
-                    _mm256_srai_epi32(_mm256_sub_epi32(nz, lo_z), MinMaxOctree::kBrickShift),
-                    bricks_y)),
-            bricks_x));
-    const __m256i flag = _mm256_and_si256(_mm256_i32gather_epi32(flags, brick, 1), low_byte);
-    const unsigned open = static_cast<unsigned>(
-        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(flag, _mm256_setzero_si256()))));
-    const unsigned keep =
-        open & ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(past))) & 0xffu;
-    // The leading samples to accumulate.
-    const int m = __builtin_ctz(~keep);
+  const Block8 b = block8();
+  Walk8 w;
+  start_walk8(r, k_lo, k_hi, &w);
+  bool live = true;
+  while (live) {
+    assert(inside(position(r, w.k), box_lo_, box_hi_));
+    batch8(b, &w);
     bool done = false;
-    if (m > 0) {
-      // CellSampler::read4: the corner offset, the eight corners, x, then y, then z.
-      const __m256i at = _mm256_add_epi32(
-          _mm256_sub_epi32(nx, vlo_x),
-          _mm256_mullo_epi32(
-              _mm256_add_epi32(_mm256_sub_epi32(ny, vlo_y),
-                               _mm256_mullo_epi32(_mm256_sub_epi32(nz, vlo_z), size_y)),
-              size_x));
-      // Corners x and x + 1 are adjacent: each of the four rows in 64-bit pairs.
-      __m256 corner[8];
-      gather_pairs(base, at, &corner[0], &corner[1]);
-      gather_pairs(base + v.dy, at, &corner[2], &corner[3]);
-      gather_pairs(base + v.dz, at, &corner[4], &corner[5]);
-      gather_pairs(base + v.dz + v.dy, at, &corner[6], &corner[7]);
-      const __m256 value = trilinear8(corner, fx, fy, fz);
-      // StepTable::lookup's table position, clamped as StepTable::entry does.
-      __m256 x = _mm256_mul_ps(_mm256_sub_ps(value, t_lo), t_scale);
-      x = _mm256_min_ps(t_last, _mm256_max_ps(zero, x));
-      const __m256i xi = _mm256_cvttps_epi32(x);
-      const unsigned clear = static_cast<unsigned>(
-          _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(clear_below, xi))));
-      alignas(32) float f[8];
-      alignas(32) std::int32_t e[8];
-      _mm256_store_ps(f, _mm256_sub_ps(x, _mm256_cvtepi32_ps(xi)));
-      _mm256_store_si256(reinterpret_cast<__m256i*>(e), xi);
-      int j = 0;
-      if (shade_) {
-        alignas(32) float colour[8], specular[8];
-        // The lanes to light: those accumulated whose sample has some opacity (alpha as
-        // accumulate_leading interpolates it); often none, at the edges of what may contribute.
-        const unsigned lanes = seen_lanes(table_entries_, e, f, m, clear);
-        if (lanes != 0) dvr_light8(headlight, nx, ny, nz, fx, fy, fz, lanes, colour, specular);
-        j = accumulate_leading(
-            table_entries_, e, f, m, clear, art, &acc, &done, [&](int b, __m128 s) {
-              return lit_if_seen(s, stats, [&] { return LightTerms{colour[b], specular[b]}; });
-            });
-      } else {
-        // Inline here rather than accumulate_batch's out-of-line call: the same operations.
-        j = accumulate_leading_unshaded(table_entries_, e, f, m, clear, art, &acc, &done);
-      }
-      taken += static_cast<std::uint64_t>(j);
-      k += j;
-    }
-    if (done || k > k_hi) break;
-    if (m < 8) {
-      // Sample k is in a brick that cannot contribute.
-      alignas(32) std::int32_t fl[8];
-      _mm256_store_si256(reinterpret_cast<__m256i*>(fl), flag);
-      k = skip_end(r, k, k_hi, static_cast<std::uint8_t>(fl[m]));
-      if (k > k_hi) break;
-    }
+    const int j = accumulate8(b, &w, &done, stats);
+    live = step8(&w, j, done);
   }
-  stats.samples += taken;
-  alignas(16) float rgba[4];
-  _mm_store_ps(rgba, acc);
-  return {rgba[0], rgba[1], rgba[2], rgba[3]};
+  stats.samples += w.taken;
+  return colour_of(w.acc);
+}
+
+// Two rays' eight-lane walks side by side: a batch of each (their gathers in flight together),
+// then each accumulated; each ray takes the same samples with the same operations as alone.
+void BlockCaster::cast_dvr_lanes8_pair(const RaySetup& ra, std::int64_t a_lo, std::int64_t a_hi,
+                                       const RaySetup& rb, std::int64_t b_lo, std::int64_t b_hi,
+                                       RenderStats& stats, Rgba* out_a, Rgba* out_b) const {
+  const Block8 b = block8();
+  Walk8 w[2];
+  start_walk8(ra, a_lo, a_hi, &w[0]);
+  start_walk8(rb, b_lo, b_hi, &w[1]);
+  bool live[2] = {true, true};
+  while (live[0] && live[1]) {
+    assert(inside(position(ra, w[0].k), box_lo_, box_hi_));
+    assert(inside(position(rb, w[1].k), box_lo_, box_hi_));
+    batch8(b, &w[0]);
+    batch8(b, &w[1]);
+    bool done[2] = {false, false};
+    const int j0 = accumulate8(b, &w[0], &done[0], stats);
+    const int j1 = accumulate8(b, &w[1], &done[1], stats);
+    live[0] = step8(&w[0], j0, done[0]);
+    live[1] = step8(&w[1], j1, done[1]);
+  }
+  for (int i = 0; i < 2; ++i) {
+    while (live[i]) {
+      assert(inside(position(*w[i].ray, w[i].k), box_lo_, box_hi_));
+      batch8(b, &w[i]);
+      bool done = false;
+      const int j = accumulate8(b, &w[i], &done, stats);
+      live[i] = step8(&w[i], j, done);
+    }
+    stats.samples += w[i].taken;
+  }
+  *out_a = colour_of(w[0].acc);
+  *out_b = colour_of(w[1].acc);
 }
 
 }  // namespace deltacast::detail

@@ -6,7 +6,7 @@ deltacast_add_unit_test(NAME render_test
 target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/src/render)
 # The eight- and sixteen-lane kernels' objects, compiled for AVX2 and AVX-512, share no code with
 # the others through the linker (src/render/CMakeLists.txt).
-foreach(kernel IN ITEMS "avx2;avx2;cast_dvr_lanes8;1"
+foreach(kernel IN ITEMS "avx2;avx2;cast_dvr_lanes8|cast_dvr_lanes8_pair|block8|step8;4"
                         "avx512;avx512f;cast_dvr_lanes16|cast_dvr_lanes16_pair|block16|walk16|step16;5")
   list(GET kernel 0 isa)
   list(GET kernel 1 flag)

@@ -359,9 +359,10 @@ TEST(WideLanes, EightAndFourLanesGiveBitIdenticalRays) {
   }
 }
 
-// Two rays cast together (cast_pair: the sixteen-lane kernel's interleaved walks, where it
-// applies) give each ray's colour and samples as cast alone: neighbours, rays far apart, rays that
-// miss, with and without depths, every dvr case, for the whole volume and for blocks with ghosts.
+// Two rays cast together (cast_pair: the sixteen- or eight-lane kernel's walks side by side,
+// where they apply) give each ray's colour and samples as cast alone: neighbours, rays far apart,
+// rays that miss, with and without depths, every dvr case, for the whole volume and for blocks with
+// ghosts.
 TEST(WideLanes, RaysCastInPairsGiveTheirOwnBits) {
   const GridInfo grid = unit_cube_grid({37, 29, 23});
   const GaussianField field = default_gaussian_field();
@@ -377,28 +378,34 @@ TEST(WideLanes, RaysCastInPairsGiveTheirOwnBits) {
         const Box3i stored = b < 0 ? owned : blocks.stored(b, ghost_voxels(c.settings));
         const VoxelBlock part(grid, stored, sample_field(field, grid, stored));
         const MinMaxOctree octree(part);
-        const detail::BlockCaster caster(part, &octree, owned, c.settings);
-        for (int y = 0; y < h; ++y) {
-          for (int x = 0; x < w; ++x) {
-            const int px = (x + 1) % w, py = x % 3 == 0 ? h - 1 - y : y;  // a neighbour or not
-            const glm::vec2 depths = x % 4 == 1 ? glm::vec2(1.0f, 2.5f)
-                                                : glm::vec2(-std::numeric_limits<float>::infinity(),
-                                                            std::numeric_limits<float>::infinity());
-            RenderStats alone, paired;
-            const Rgba a = caster.cast(camera.ray(x, y), alone, depths);
-            const Rgba p = caster.cast(camera.ray(px, py), alone);
-            Rgba pa, pp;
-            caster.cast_pair(camera.ray(x, y), depths, camera.ray(px, py),
-                             glm::vec2(-std::numeric_limits<float>::infinity(),
-                                       std::numeric_limits<float>::infinity()),
-                             paired, &pa, &pp);
-            ASSERT_EQ(std::memcmp(&a, &pa, sizeof(Rgba)), 0)
-                << view.name << ", " << c.name << ", block " << b << ", pixel " << x << "," << y;
-            ASSERT_EQ(std::memcmp(&p, &pp, sizeof(Rgba)), 0)
-                << view.name << ", " << c.name << ", block " << b << ", pixel " << px << "," << py;
-            ASSERT_EQ(alone.samples, paired.samples);
-            ASSERT_EQ(alone.rays, paired.rays);
-            rays += paired.rays;
+        detail::BlockCaster caster(part, &octree, owned, c.settings);
+        // Sixteen lanes where the processor has them, then eight.
+        for (const bool widest : {true, false}) {
+          caster.use_widest_lanes(widest);
+          for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+              const int px = (x + 1) % w, py = x % 3 == 0 ? h - 1 - y : y;  // a neighbour or not
+              const glm::vec2 depths = x % 4 == 1
+                                           ? glm::vec2(1.0f, 2.5f)
+                                           : glm::vec2(-std::numeric_limits<float>::infinity(),
+                                                       std::numeric_limits<float>::infinity());
+              RenderStats alone, paired;
+              const Rgba a = caster.cast(camera.ray(x, y), alone, depths);
+              const Rgba p = caster.cast(camera.ray(px, py), alone);
+              Rgba pa, pp;
+              caster.cast_pair(camera.ray(x, y), depths, camera.ray(px, py),
+                               glm::vec2(-std::numeric_limits<float>::infinity(),
+                                         std::numeric_limits<float>::infinity()),
+                               paired, &pa, &pp);
+              ASSERT_EQ(std::memcmp(&a, &pa, sizeof(Rgba)), 0)
+                  << view.name << ", " << c.name << ", block " << b << ", pixel " << x << "," << y;
+              ASSERT_EQ(std::memcmp(&p, &pp, sizeof(Rgba)), 0)
+                  << view.name << ", " << c.name << ", block " << b << ", pixel " << px << ","
+                  << py;
+              ASSERT_EQ(alone.samples, paired.samples);
+              ASSERT_EQ(alone.rays, paired.rays);
+              rays += paired.rays;
+            }
           }
         }
       }
