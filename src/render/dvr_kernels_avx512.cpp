@@ -19,7 +19,6 @@
 
 #include <immintrin.h>
 
-#include <algorithm>
 #include <cassert>
 #include <cstdint>
 
@@ -164,7 +163,9 @@ DELTACAST_AVX512 void accumulate_two(const float* entries, float art, Walk16* a,
   const unsigned lead_a = (1u << a->m) - 1u, lead_b = (1u << b->m) - 1u;
   const bool skip_a = (a->clear & lead_a) == lead_a, skip_b = (b->clear & lead_b) == lead_b;
   __m128 acc_a = a->acc, acc_b = b->acc;
-  const int both = skip_a || skip_b ? 0 : std::min(a->m, b->m);
+  // The smaller of the two counts, without std::min: a template the sanitizers' -O1 could leave
+  // out of line, a weak AVX-512 copy (render_avx512_object).
+  const int both = skip_a || skip_b ? 0 : (a->m < b->m ? a->m : b->m);
   for (int i = 0; i < both; ++i) {
     acc_a = over_lanes(acc_a, table_sample(entries, a->e[i], a->f[i]));
     acc_b = over_lanes(acc_b, table_sample(entries, b->e[i], b->f[i]));
