@@ -8,6 +8,7 @@
 
 #include <emmintrin.h>
 
+#include "deltacast/check.h"
 #include "workers.h"
 
 namespace deltacast::detail {
@@ -242,12 +243,12 @@ void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, int
 }
 
 ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& caster,
-                                   const Rect& rect, int threads, RenderStats* stats)
+                                   const Rect& rect, int threads, RenderStats* stats,
+                                   bool box_queries)
     : rect_(rect),
       w_(rect.width()),
       near_(static_cast<std::size_t>(rect.area()), std::numeric_limits<float>::infinity()),
-      far_(static_cast<std::size_t>(rect.area()), -std::numeric_limits<float>::infinity()),
-      sums_(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(rect.height() + 1), 0) {
+      far_(static_cast<std::size_t>(rect.area()), -std::numeric_limits<float>::infinity()) {
   const RenderSettings& settings = caster.settings();
   threads = std::clamp(threads, 1, std::max(rect.height(), 1));
   RenderStats unused;
@@ -258,7 +259,9 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
   } else {
     mark(camera, caster, threads, worker_stats);
   }
+  if (!box_queries) return;
   const int h = rect.height();
+  sums_.assign(static_cast<std::size_t>(w_ + 1) * static_cast<std::size_t>(h + 1), 0);
   for (int y = 0; y < h; ++y) {
     int row = 0;
     for (int x = 0; x < w_; ++x) {
@@ -271,6 +274,7 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
 }
 
 bool ContributionMask::any(int x0, int y0, int x1, int y1) const {
+  DELTACAST_CHECK(!sums_.empty());
   x0 = std::max(x0, rect_.x0) - rect_.x0;
   y0 = std::max(y0, rect_.y0) - rect_.y0;
   x1 = std::min(x1, rect_.x1) - rect_.x0;
@@ -282,7 +286,9 @@ bool ContributionMask::any(int x0, int y0, int x1, int y1) const {
 }
 
 std::int64_t ContributionMask::count() const {
-  return sums_.empty() ? 0 : sums_.back();
+  std::int64_t n = 0;
+  for (std::size_t i = 0; i < near_.size(); ++i) n += near_[i] <= far_[i] ? 1 : 0;
+  return n;
 }
 
 }  // namespace deltacast::detail

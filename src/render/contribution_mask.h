@@ -21,7 +21,8 @@ namespace deltacast::detail {
 // of the isovalue, because with a step of at most one voxel per axis the cells of consecutive
 // samples share a voxel, so a node below and a node above the isovalue are never consecutive. With
 // a larger step in iso mode that argument fails, and the mask marks every pixel. Kept as per-pixel
-// marks and a summed-area table for O(1) box queries. Needs caster.octree().
+// marks, and with box_queries a summed-area table for O(1) box queries (any(): adaptive sampling
+// asks them, the full image does not). Needs caster.octree().
 //
 // With a perspective camera a pixel of those rectangles is marked only where its own ray meets
 // one of the nodes (grown by a hundredth of a voxel); with an orthographic one, every pixel of
@@ -37,12 +38,13 @@ namespace deltacast::detail {
 class ContributionMask {
  public:
   ContributionMask(const Camera& camera, const BlockCaster& caster, const Rect& rect,
-                   int threads = 1, RenderStats* stats = nullptr);
+                   int threads = 1, RenderStats* stats = nullptr, bool box_queries = false);
 
   bool inside(int x, int y) const { return rect_.contains(x, y); }
   // Whether pixel (x, y) (global, inside the rect) may be non-empty.
   bool marked(int x, int y) const { return near_[index(x, y)] <= far_[index(x, y)]; }
-  // Whether any pixel of [x0, x1) x [y0, y1) (global, clipped to the rect) is marked.
+  // Whether any pixel of [x0, x1) x [y0, y1) (global, clipped to the rect) is marked; only with
+  // box_queries.
   bool any(int x0, int y0, int x1, int y1) const;
   // Marked pixels.
   std::int64_t count() const;
@@ -83,7 +85,7 @@ class ContributionMask {
   int w_;
   // Per pixel, the depths; a pixel is marked when near <= far (unmarked: inf, -inf).
   std::vector<float> near_, far_;
-  std::vector<int> sums_;
+  std::vector<int> sums_;  // with box_queries: marked pixels above and left of each corner
 };
 
 }  // namespace deltacast::detail
