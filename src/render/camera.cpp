@@ -8,6 +8,8 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include <xmmintrin.h>
+
 #include "deltacast/check.h"
 
 namespace deltacast {
@@ -95,38 +97,59 @@ Rect Camera::bounding_rect(const Box3f& box) const {
   return bounding_rect(box, nullptr);
 }
 
+// The eight corners in two sets of four lanes (corner c has bit 0 for x, 1 for y, 2 for z: the
+// low lanes lo.z, the high ones hi.z), each lane taking the operations project() takes for one
+// point, so every corner's screen position and depth are those of project() bit for bit. The
+// minima and maxima do not depend on the order of the corners.
 Rect Camera::bounding_rect(const Box3f& box, glm::vec2* depths) const {
-  glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-  float t_lo = std::numeric_limits<float>::max(), t_hi = -std::numeric_limits<float>::max();
+  const glm::vec3 e = spec_.eye;
+  const __m128 dx =
+      _mm_sub_ps(_mm_setr_ps(box.lo.x, box.hi.x, box.lo.x, box.hi.x), _mm_set1_ps(e.x));
+  const __m128 dy =
+      _mm_sub_ps(_mm_setr_ps(box.lo.y, box.lo.y, box.hi.y, box.hi.y), _mm_set1_ps(e.y));
+  const __m128 dz[2] = {_mm_set1_ps(box.lo.z - e.z), _mm_set1_ps(box.hi.z - e.z)};
+  // dot(d, axis) as glm computes it: (x x' + y y') + z z'.
+  const auto dot = [&](int half, const glm::vec3& a) {
+    const __m128 xy =
+        _mm_add_ps(_mm_mul_ps(dx, _mm_set1_ps(a.x)), _mm_mul_ps(dy, _mm_set1_ps(a.y)));
+    return _mm_add_ps(xy, _mm_mul_ps(dz[half], _mm_set1_ps(a.z)));
+  };
+  const __m128 big = _mm_set1_ps(std::numeric_limits<float>::max());
+  __m128 lo_x = big, lo_y = big, hi_x = _mm_sub_ps(_mm_setzero_ps(), big), hi_y = hi_x;
+  __m128 t_min = big, t_max = hi_x;
   bool behind = false;
-  for (int c = 0; c < 8; ++c) {
-    const glm::vec3 p((c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y,
-                      (c & 4) ? box.hi.z : box.lo.z);
-    if (depths && spec_.orthographic) {
-      const float t = glm::dot(p - spec_.eye, forward_);
-      t_lo = std::min(t_lo, t);
-      t_hi = std::max(t_hi, t);
+  const __m128 half_w = _mm_set1_ps(half_w_), half_h = _mm_set1_ps(half_h_);
+  const __m128 one = _mm_set1_ps(1.0f), half = _mm_set1_ps(0.5f);
+  const __m128 width = _mm_set1_ps(static_cast<float>(spec_.width_px));
+  const __m128 height = _mm_set1_ps(static_cast<float>(spec_.height_px));
+  for (int h = 0; h < 2; ++h) {
+    __m128 px = dot(h, right_), py = dot(h, up_);
+    const __m128 z = dot(h, forward_);
+    if (spec_.orthographic) {
+      t_min = _mm_min_ps(z, t_min);
+      t_max = _mm_max_ps(z, t_max);
+    } else {
+      if (_mm_movemask_ps(_mm_cmpgt_ps(z, _mm_set1_ps(1e-6f))) != 0xf) behind = true;
+      px = _mm_div_ps(px, z);
+      py = _mm_div_ps(py, z);
     }
-    if (behind) continue;
-    // project(p), inline.
-    const glm::vec3 d = p - spec_.eye;
-    float px = glm::dot(d, right_);
-    float py = glm::dot(d, up_);
-    if (!spec_.orthographic) {
-      const float z = glm::dot(d, forward_);
-      if (!(z > 1e-6f)) {
-        behind = true;
-        if (!depths) break;
-        continue;
-      }
-      px /= z;
-      py /= z;
-    }
-    const glm::vec2 s((px / half_w_ + 1.0f) * 0.5f * static_cast<float>(spec_.width_px),
-                      (1.0f - py / half_h_) * 0.5f * static_cast<float>(spec_.height_px));
-    lo = glm::min(lo, s);
-    hi = glm::max(hi, s);
+    const __m128 sx = _mm_mul_ps(_mm_mul_ps(_mm_add_ps(_mm_div_ps(px, half_w), one), half), width);
+    const __m128 sy = _mm_mul_ps(_mm_mul_ps(_mm_sub_ps(one, _mm_div_ps(py, half_h)), half), height);
+    lo_x = _mm_min_ps(sx, lo_x);
+    lo_y = _mm_min_ps(sy, lo_y);
+    hi_x = _mm_max_ps(sx, hi_x);
+    hi_y = _mm_max_ps(sy, hi_y);
   }
+  const auto lane_min = [](__m128 v) {
+    v = _mm_min_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
+    return _mm_cvtss_f32(_mm_min_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1))));
+  };
+  const auto lane_max = [](__m128 v) {
+    v = _mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
+    return _mm_cvtss_f32(_mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1))));
+  };
+  glm::vec2 lo(lane_min(lo_x), lane_min(lo_y)), hi(lane_max(hi_x), lane_max(hi_y));
+  float t_lo = lane_min(t_min), t_hi = lane_max(t_max);
   if (depths) {
     if (!spec_.orthographic) {
       // The nearest point of the box, which need not be a corner, and a bound on the farthest:

@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+
 #include "deltacast/check.h"
 #include "deltacast/ray_caster.h"
 
@@ -98,6 +104,70 @@ TEST(Camera, BoundingRectHoldsEveryPixelWhoseRayMeetsTheBox) {
     EXPECT_GT(hits, 50);
     EXPECT_LT(rect.area(), 2 * hits + 4 * (rect.width() + rect.height()));
   }
+}
+
+// bounding_rect projects the corners several at a time; its rectangle is the one of the corners
+// as project() places them, and an orthographic view's depths their extent along the view, bit
+// for bit, for boxes of every size, in front of the eye, around it and behind it.
+TEST(Camera, BoundingRectIsThatOfTheProjectedCorners) {
+  std::mt19937 rng(18);
+  std::uniform_real_distribution<float> coord(-1.5f, 2.5f), size(0.0f, 0.7f);
+  int in_front = 0, behind = 0;
+  for (bool ortho : {false, true}) {
+    for (const glm::vec3 eye : {glm::vec3(1.9f, 1.2f, 2.4f), glm::vec3(0.5f, -2.5f, 0.7f)}) {
+      CameraSpec spec;
+      spec.eye = eye;
+      spec.look_at = {0.5f, 0.5f, 0.5f};
+      spec.up = {0.0f, 0.0f, 1.0f};
+      spec.orthographic = ortho;
+      spec.ortho_height = 1.5f;
+      spec.width_px = 96;
+      spec.height_px = 80;
+      const Camera camera(spec);
+      for (int i = 0; i < 2000; ++i) {
+        const glm::vec3 lo(coord(rng), coord(rng), coord(rng));
+        const Box3f box{lo, lo + glm::vec3(size(rng), size(rng), size(rng))};
+        glm::vec2 s_lo(std::numeric_limits<float>::max()), s_hi(-s_lo);
+        float t_lo = std::numeric_limits<float>::max(), t_hi = -t_lo;
+        bool seen = true;
+        for (int c = 0; c < 8; ++c) {
+          const glm::vec3 p((c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y,
+                            (c & 4) ? box.hi.z : box.lo.z);
+          const std::optional<glm::vec2> s = camera.project(p);
+          t_lo = std::min(t_lo, glm::dot(p - eye, camera.forward()));
+          t_hi = std::max(t_hi, glm::dot(p - eye, camera.forward()));
+          if (!s) {
+            seen = false;
+            continue;
+          }
+          s_lo = glm::min(s_lo, *s);
+          s_hi = glm::max(s_hi, *s);
+        }
+        glm::vec2 depths;
+        const Rect rect = camera.bounding_rect(box, &depths);
+        EXPECT_EQ(camera.bounding_rect(box), rect);
+        if (!seen) {
+          ++behind;
+          EXPECT_EQ(rect, camera.screen()) << i;
+          continue;
+        }
+        ++in_front;
+        const Rect expected = intersect({static_cast<int>(std::floor(s_lo.x - 0.5f)) - 1,
+                                         static_cast<int>(std::floor(s_lo.y - 0.5f)) - 1,
+                                         static_cast<int>(std::ceil(s_hi.x - 0.5f)) + 2,
+                                         static_cast<int>(std::ceil(s_hi.y - 0.5f)) + 2},
+                                        camera.screen());
+        ASSERT_EQ(rect, expected) << (ortho ? "orthographic" : "perspective") << " box " << i;
+        if (ortho) {
+          const float slack =
+              1e-4f * (std::abs(t_lo) + std::abs(t_hi) + glm::length(box.hi - box.lo)) + 1e-6f;
+          EXPECT_EQ(depths, glm::vec2(t_lo - slack, t_hi + slack)) << "box " << i;
+        }
+      }
+    }
+  }
+  EXPECT_GT(in_front, 4000);
+  EXPECT_GT(behind, 50);
 }
 
 TEST(Camera, BoxAroundTheEyeCoversTheScreen) {
