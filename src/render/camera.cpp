@@ -101,7 +101,8 @@ Rect Camera::bounding_rect(const Box3f& box) const {
 // low lanes lo.z, the high ones hi.z), each lane taking the operations project() takes for one
 // point, so every corner's screen position and depth are those of project() bit for bit. The
 // minima and maxima do not depend on the order of the corners.
-Rect Camera::bounding_rect(const Box3f& box, glm::vec2* depths) const {
+bool Camera::corners(const Box3f& box, glm::vec2* lo, glm::vec2* hi, float* t_lo,
+                     float* t_hi) const {
   const glm::vec3 e = spec_.eye;
   const __m128 dx =
       _mm_sub_ps(_mm_setr_ps(box.lo.x, box.hi.x, box.lo.x, box.hi.x), _mm_set1_ps(e.x));
@@ -148,8 +149,22 @@ Rect Camera::bounding_rect(const Box3f& box, glm::vec2* depths) const {
     v = _mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
     return _mm_cvtss_f32(_mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1))));
   };
-  glm::vec2 lo(lane_min(lo_x), lane_min(lo_y)), hi(lane_max(hi_x), lane_max(hi_y));
-  float t_lo = lane_min(t_min), t_hi = lane_max(t_max);
+  *lo = glm::vec2(lane_min(lo_x), lane_min(lo_y));
+  *hi = glm::vec2(lane_max(hi_x), lane_max(hi_y));
+  *t_lo = lane_min(t_min);
+  *t_hi = lane_max(t_max);
+  return !behind;
+}
+
+bool Camera::screen_extent(const Box3f& box, glm::vec2* lo, glm::vec2* hi) const {
+  float t_lo = 0.0f, t_hi = 0.0f;
+  return corners(box, lo, hi, &t_lo, &t_hi);
+}
+
+Rect Camera::bounding_rect(const Box3f& box, glm::vec2* depths) const {
+  glm::vec2 lo(0.0f), hi(0.0f);
+  float t_lo = 0.0f, t_hi = 0.0f;
+  const bool seen = corners(box, &lo, &hi, &t_lo, &t_hi);
   if (depths) {
     if (!spec_.orthographic) {
       // The nearest point of the box, which need not be a corner, and a bound on the farthest:
@@ -163,7 +178,7 @@ Rect Camera::bounding_rect(const Box3f& box, glm::vec2* depths) const {
         1e-4f * (std::abs(t_lo) + std::abs(t_hi) + glm::length(box.hi - box.lo)) + 1e-6f;
     *depths = {t_lo - slack, t_hi + slack};
   }
-  if (behind) return screen();
+  if (!seen) return screen();
   // Pixel x is covered when its centre x + 0.5 lies in [lo, hi]; one pixel of slack absorbs the
   // difference between projected corners and the rays actually cast.
   const float kMax = 1e9f;

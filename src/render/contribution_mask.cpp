@@ -20,6 +20,11 @@ constexpr std::int64_t kMarkWholeAreaPx = 16;
 // With several threads, the nodes this many levels below the root are the subtrees they take in
 // turn (at most 8^3 of them).
 constexpr int kSharedLevels = 3;
+
+// How far the slab tests grow each node's box: a hundredth of a voxel.
+glm::vec3 slab_growth(const GridInfo& grid) {
+  return 0.01f * glm::abs(grid.spacing);
+}
 }  // namespace
 
 int ContributionMask::first_row(int y0, int phase, int stride) const {
@@ -36,6 +41,20 @@ void ContributionMask::mark_rect(const Mark& m, int phase, int stride) {
       far[x] = std::max(far[x], m.depths.y);
     }
   }
+}
+
+Rect ContributionMask::ray_rect(const Camera& camera, const Box3f& grown, const Rect& rect) {
+  glm::vec2 lo(0.0f), hi(0.0f);
+  if (!camera.screen_extent(grown, &lo, &hi)) return rect;
+  // Pixel x's ray goes through x + 0.5. The slack is orders of magnitude above the rounding of
+  // the corners' projection and of the slab test.
+  const glm::vec2 slack = 0.05f + 1e-5f * glm::max(glm::abs(lo), glm::abs(hi));
+  const float kMax = 1e9f;
+  lo = glm::clamp(lo - slack - 0.5f, glm::vec2(-kMax), glm::vec2(kMax));
+  hi = glm::clamp(hi + slack - 0.5f, glm::vec2(-kMax), glm::vec2(kMax));
+  const Rect r{static_cast<int>(std::ceil(lo.x)), static_cast<int>(std::ceil(lo.y)),
+               static_cast<int>(std::floor(hi.x)) + 1, static_cast<int>(std::floor(hi.y)) + 1};
+  return intersect(r, rect);
 }
 
 // Per pixel: 1 / heading per axis (a zero component's a huge number of its sign, so the slab test
@@ -66,6 +85,7 @@ void ContributionMask::set_up_rays(const Camera& camera, int phase, int stride,
 // Perspective: each pixel of a node's rectangle is marked only where its own ray meets the node
 // (a slab test against the box grown by a hundredth of a voxel, far more than the rounding that
 // separates a sample's computed position from the ray's point), with the depths of that stretch.
+// Only the pixels of Mark::rays are tested: the others' rays miss the grown box.
 // The nodes go nearest first, and a pixel whose depths already reach past the node's depth range
 // on both sides is not tested again (the node's depth range holds the stretch, so the min and the
 // max would not change: the result does not depend on the order).
@@ -78,12 +98,12 @@ void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
   const float* const iz = iy + px;
   const float* const len = iz + px;
   const glm::vec3 eye = camera.spec().eye;
-  const glm::vec3 grow = 0.01f * glm::abs(grid.spacing);
+  const glm::vec3 grow = slab_growth(grid);
   for (const Mark& m : marks) {
     const glm::vec3 lo = m.box.lo - grow - eye, hi = m.box.hi + grow - eye;
-    for (int y = first_row(m.rect.y0, phase, stride); y < m.rect.y1; y += stride) {
-      const std::size_t row = index(m.rect.x0, y);
-      const auto count = static_cast<std::size_t>(m.rect.width());
+    for (int y = first_row(m.rays.y0, phase, stride); y < m.rays.y1; y += stride) {
+      const std::size_t row = index(m.rays.x0, y);
+      const auto count = static_cast<std::size_t>(m.rays.width());
       float* const near = near_.data() + row;
       float* const far = far_.data() + row;
       std::size_t i = 0;
@@ -139,6 +159,8 @@ std::vector<ContributionMask::Mark> ContributionMask::collect_marks(const Camera
   const GridInfo& grid = caster.grid();
   const std::vector<std::uint8_t>& skip = caster.skippable();
   const std::vector<std::uint8_t>& whole = caster.whole();
+  const bool perspective = !camera.spec().orthographic;
+  const glm::vec3 grow = slab_growth(grid);
   struct Node {
     int level;
     glm::ivec3 index;
@@ -159,6 +181,7 @@ std::vector<ContributionMask::Mark> ContributionMask::collect_marks(const Camera
     m.rect = intersect(camera.bounding_rect(m.box, &m.depths), rect_);
     if (m.rect.empty()) return;
     if (level == 0 || m.rect.area() <= kMarkWholeAreaPx || whole[offset] != 0) {
+      if (perspective) m.rays = ray_rect(camera, {m.box.lo - grow, m.box.hi + grow}, m.rect);
       out.push_back(m);
       return;
     }
@@ -194,15 +217,15 @@ std::vector<ContributionMask::Mark> ContributionMask::collect_marks(const Camera
   return marks;
 }
 
-// Per row of the rect, the columns [x, y) that some node's rectangle covers: the only pixels
+// Per row of the rect, the columns [x, y) that some node's Mark::rays covers: the only pixels
 // whose rays mark_rays tests.
 std::vector<glm::ivec2> ContributionMask::column_spans(const std::vector<Mark>& marks) const {
   std::vector<glm::ivec2> spans(static_cast<std::size_t>(rect_.height()),
                                 glm::ivec2(rect_.x1, rect_.x0));
   for (const Mark& m : marks) {
-    for (int y = m.rect.y0; y < m.rect.y1; ++y) {
+    for (int y = m.rays.y0; y < m.rays.y1; ++y) {
       glm::ivec2& span = spans[static_cast<std::size_t>(y - rect_.y0)];
-      span = {std::min(span.x, m.rect.x0), std::max(span.y, m.rect.x1)};
+      span = {std::min(span.x, m.rays.x0), std::max(span.y, m.rays.x1)};
     }
   }
   return spans;

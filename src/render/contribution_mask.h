@@ -48,6 +48,10 @@ class ContributionMask {
   bool any(int x0, int y0, int x1, int y1) const;
   // Marked pixels.
   std::int64_t count() const;
+  // The pixels of `rect` whose centres lie within the screen extent of `grown` (with slack for
+  // rounding): with a perspective camera, those whose rays may meet the box. All of `rect` when
+  // part of the box is behind the eye.
+  static Rect ray_rect(const Camera& camera, const Box3f& grown, const Rect& rect);
   // For a marked pixel, the depths [x, y] along its ray outside which no node that can contribute
   // lies; (-inf, inf) where the mask marks every pixel.
   glm::vec2 depths(int x, int y) const { return {near_[index(x, y)], far_[index(x, y)]}; }
@@ -66,7 +70,9 @@ class ContributionMask {
     Box3f box;
     Rect rect;
     glm::vec2 depths;
+    Rect rays;  // perspective: the pixels of rect whose rays may meet the grown box
   };
+
   std::vector<Mark> collect_marks(const Camera& camera, const BlockCaster& caster, int threads,
                                   RenderStats& stats) const;
   std::vector<glm::ivec2> column_spans(const std::vector<Mark>& marks) const;

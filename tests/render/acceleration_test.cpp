@@ -308,6 +308,67 @@ TEST(ContributionMask, EveryThreadCountGivesTheSameMask) {
   EXPECT_GT(marked, 1000);
 }
 
+// The mask slab-tests only the pixels of a node's ray_rect: every other pixel of the node's
+// rectangle has a ray that misses the grown box in that test, for nodes of every level, seen
+// from far, from inside the volume and close up (a voxel tens of pixels wide).
+TEST(ContributionMask, RaysOutsideTheRayRectMissTheGrownBox) {
+  const GridInfo grid = unit_cube_grid({45, 38, 33});
+  const Box3i all{glm::ivec3(0), grid.dims};
+  const VoxelBlock whole(grid, all, sample_field(default_gaussian_field(), grid, all));
+  const MinMaxOctree octree(whole);
+  const glm::vec3 grow = 0.01f * glm::abs(grid.spacing);
+  std::vector<View> all_views = views(grid, 48, 40);
+  View close = all_views[0];
+  close.name = "close";
+  close.spec.eye = glm::vec3(0.43f, 0.52f, 1.25f);
+  close.spec.look_at = glm::vec3(0.45f, 0.5f, 0.5f);
+  close.spec.fovy_deg = 3.0f;
+  all_views.push_back(close);
+  std::int64_t outside = 0, hits = 0;
+  for (const View& view : all_views) {
+    if (view.spec.orthographic) continue;
+    const Camera camera(view.spec);
+    const glm::vec3 eye = view.spec.eye;
+    for (int level = 0; level < octree.levels(); ++level) {
+      const glm::ivec3 n = octree.node_counts(level);
+      for (int z = 0; z < n.z; ++z) {
+        for (int y = 0; y < n.y; ++y) {
+          for (int x = 0; x < n.x; ++x) {
+            const Box3f box = octree.node_world_box(grid, level, {x, y, z});
+            const Box3f grown{box.lo - grow, box.hi + grow};
+            const Rect rect = camera.bounding_rect(box);
+            const Rect rays = detail::ContributionMask::ray_rect(camera, grown, rect);
+            EXPECT_EQ(intersect(rays, rect), rays);
+            for (int py = rect.y0; py < rect.y1; ++py) {
+              for (int px = rect.x0; px < rect.x1; ++px) {
+                // The mark's slab test, from the pixel's heading.
+                const glm::vec3 h = camera.heading(px, py);
+                const glm::vec3 lo = grown.lo - eye, hi = grown.hi - eye;
+                float s0 = -std::numeric_limits<float>::infinity(), s1 = -s0;
+                for (int a = 0; a < 3; ++a) {
+                  const float inv = h[a] != 0.0f ? 1.0f / h[a] : std::copysign(1e30f, h[a]);
+                  s0 = std::max(s0, std::min(lo[a] * inv, hi[a] * inv));
+                  s1 = std::min(s1, std::max(lo[a] * inv, hi[a] * inv));
+                }
+                const bool hit = s0 <= s1 && s1 >= 0.0f;
+                if (rays.contains(px, py)) {
+                  hits += hit ? 1 : 0;
+                  continue;
+                }
+                ++outside;
+                ASSERT_FALSE(hit) << view.name << " level " << level << " node " << x << "," << y
+                                  << "," << z << " pixel " << px << "," << py;
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(outside, 10000);
+  EXPECT_GT(hits, 10000);
+}
+
 // The sixteen-lane (AVX-512, unshaded), eight-lane (AVX2) and four-lane (SSE2) dvr loops take the
 // same samples and give the same bits, for the whole volume and for blocks with ghosts.
 TEST(WideLanes, EightAndFourLanesGiveBitIdenticalRays) {

@@ -68,6 +68,12 @@ class Camera {
   // view. Conservative, with slack for rounding.
   Rect bounding_rect(const Box3f& box, glm::vec2* depths) const;
 
+  // The extent on screen of the box's corners as project() places them, [*lo, *hi] in continuous
+  // pixel coordinates; false when part of the box is not in front of a perspective eye. For a
+  // box in front, the ray through a continuous screen point outside that extent misses the box
+  // (its projection is the convex hull of the corners'), but for rounding.
+  bool screen_extent(const Box3f& box, glm::vec2* lo, glm::vec2* hi) const;
+
   // A point standing in for the eye when ordering blocks front to back: the eye itself, or for an
   // orthographic camera a point far behind the screen along the view direction.
   glm::vec3 ordering_eye(const Box3f& scene) const;
@@ -77,6 +83,11 @@ class Camera {
   glm::vec3 forward_{0.0f}, right_{0.0f}, up_{0.0f};
   float half_h_ = 0.0f;  // tan(fovy/2) or ortho_height/2
   float half_w_ = 0.0f;
+
+  // The corners' screen extent in *lo, *hi and, orthographic, their extent along the view in
+  // *t_lo, *t_hi; false when a corner is not in front of a perspective eye (*lo, *hi then
+  // meaningless).
+  bool corners(const Box3f& box, glm::vec2* lo, glm::vec2* hi, float* t_lo, float* t_hi) const;
 
   // Pixel column x's and row y's offsets on the image plane at unit distance (or, orthographic,
   // in world units), as ray() takes them.
