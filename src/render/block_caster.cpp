@@ -30,11 +30,11 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
   box_hi_ = glm::vec3(owned.hi) - 0.5f;
   dt_ = step_world(voxels.grid(), settings);
   inv_dt_ = 1.0f / dt_;
+  half_inv_spacing_ = 0.5f * (1.0f / voxels.grid().spacing);
   if (settings.mode == RenderMode::Dvr) {
     table_ = StepTable(settings.tf, dt_, opacity_unit_world(voxels.grid(), settings));
     table_entries_ = table_.data();
     shade_ = settings.shade;
-    half_inv_spacing_ = 0.5f * (1.0f / voxels.grid().spacing);
     specular_floor_ = specular_floor(settings.iso.shininess);
   }
   if (!octree_) return;

@@ -39,6 +39,28 @@ struct RaySetup : SampleRay {
 
 bool setup_ray(const Ray& ray, const GridInfo& grid, float dt, RaySetup* out);
 
+// VoxelBlock::gradient_index(u) bit for bit, its six reads taken four at a time
+// (CellSampler::locate4 and read4, whose lanes read as sample_index does): each lane's position
+// is u plus or minus one voxel along one axis, each coordinate computed as gradient_index
+// computes it (u - 0 as u + -0). `half_inv_spacing` is 0.5 * (1 / spacing). Requires
+// sampler.quads() and the six cells inside the block.
+inline glm::vec3 gradient_lanes(const CellSampler& sampler, const glm::vec3& u,
+                                const glm::vec3& half_inv_spacing) {
+  const __m128 x = _mm_set1_ps(u.x), y = _mm_set1_ps(u.y), z = _mm_set1_ps(u.z);
+  const __m128 zero = _mm_setr_ps(0.0f, -0.0f, 0.0f, -0.0f);
+  // x + 1, x - 1, y + 1, y - 1; then z + 1, z - 1 (twice).
+  const __m128 xy = sampler.read4(
+      sampler.locate4(_mm_add_ps(x, _mm_setr_ps(1.0f, -1.0f, 0.0f, -0.0f)),
+                      _mm_add_ps(y, _mm_setr_ps(0.0f, -0.0f, 1.0f, -1.0f)), _mm_add_ps(z, zero)));
+  const __m128 zz =
+      sampler.read4(sampler.locate4(_mm_add_ps(x, zero), _mm_add_ps(y, zero),
+                                    _mm_add_ps(z, _mm_setr_ps(1.0f, -1.0f, 1.0f, -1.0f))));
+  alignas(16) float a[4], b[4];
+  _mm_store_ps(a, xy);
+  _mm_store_ps(b, zz);
+  return glm::vec3(a[0] - a[1], a[2] - a[3], b[0] - b[1]) * half_inv_spacing;
+}
+
 // Whether u lies in the half-open box [lo, hi) (the kernels' assertions).
 inline bool inside(const glm::vec3& u, const glm::vec3& lo, const glm::vec3& hi) {
   return u.x >= lo.x && u.y >= lo.y && u.z >= lo.z && u.x < hi.x && u.y < hi.y && u.z < hi.z;
@@ -216,7 +238,7 @@ class BlockCaster {
   float inv_dt_ = 0.0f;  // 1 / dt_, for estimates only
   StepTable table_;
   bool shade_ = false;                // dvr with gradient shading
-  glm::vec3 half_inv_spacing_{0.0f};  // 0.5 / spacing: central differences in world units
+  glm::vec3 half_inv_spacing_{0.0f};  // 0.5 * (1 / spacing): central differences in world units
   float specular_floor_ = 0.0f;       // below it no highlight (shading.h, specular_floor)
 
   const MinMaxOctree* octree_ = nullptr;

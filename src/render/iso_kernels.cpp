@@ -56,7 +56,9 @@ bool BlockCaster::add_crossing(const RaySetup& r, std::int64_t k, bool prev_know
   const IsoSettings& iso = settings_.iso;
   if (!prev_known) prev = sampler_.sample(position(r, k - 1));
   const glm::vec3 hit = refine(r, k, prev, v);
-  const glm::vec3 colour = shade_surface(voxels_.gradient_index(hit), r.dir, iso);
+  const glm::vec3 gradient = sampler_.quads() ? gradient_lanes(sampler_, hit, half_inv_spacing_)
+                                              : voxels_.gradient_index(hit);
+  const glm::vec3 colour = shade_surface(gradient, r.dir, iso);
   const float a = iso.opacity;
   *acc = over(*acc, {colour.r * a, colour.g * a, colour.b * a, a});  // front to back
   return acc->a >= settings_.art_threshold;

@@ -84,6 +84,37 @@ TEST(CellSampler, FourAtOnceEqualsOneAtATime) {
   }
 }
 
+// The iso shading's gradient, six reads four at a time, is VoxelBlock::gradient_index bit for bit:
+// in the whole volume (clamped at its faces, including positions on them and at voxel centres)
+// and in a block whose ghosts hold every read.
+TEST(CellSampler, GradientLanesEqualGradientIndex) {
+  const GridInfo grid = unit_cube_grid({41, 35, 30});
+  for (const Box3i& box : {Box3i{glm::ivec3(0), grid.dims}, Box3i{{7, 3, 11}, {30, 35, 26}}}) {
+    const VoxelBlock voxels = field_block(grid, box);
+    const detail::CellSampler sampler(voxels);
+    ASSERT_TRUE(sampler.quads());
+    const glm::vec3 half_inv_spacing = 0.5f * (1.0f / grid.spacing);
+    std::mt19937 rng(18);
+    // Within one voxel less than the block's reach, so that the reads at +-1 stay inside.
+    const glm::vec3 lo = glm::vec3(box.lo) + (box.lo == glm::ivec3(0) ? -0.5f : 1.0f);
+    const glm::vec3 hi = glm::vec3(box.hi - 1) + (box.hi == grid.dims ? 0.5f : -1.0f);
+    std::uniform_int_distribution<int> kind(0, 3);
+    for (int i = 0; i < 20000; ++i) {
+      glm::vec3 u;
+      for (int a = 0; a < 3; ++a) {
+        u[a] = std::uniform_real_distribution<float>(lo[a], hi[a])(rng);
+        if (kind(rng) == 0) u[a] = std::round(u[a]);  // on a voxel centre (or a face)
+      }
+      const glm::vec3 g = detail::gradient_lanes(sampler, u, half_inv_spacing);
+      const glm::vec3 expected = voxels.gradient_index(u);
+      for (int a = 0; a < 3; ++a) {
+        ASSERT_EQ(std::signbit(g[a]), std::signbit(expected[a])) << i << " axis " << a;
+        ASSERT_EQ(g[a], expected[a]) << i << " axis " << a;
+      }
+    }
+  }
+}
+
 // Every interpolated value at a position within reach of the block lies in the range of the node
 // that holds its cell, at every level: what makes skipping exact.
 TEST(MinMaxOctree, RangesBoundEveryInterpolatedValue) {
