@@ -96,10 +96,11 @@ void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
            y0 = band.next.fetch_add(kRowsPerTake)) {
         for (int y = y0; y < std::min(y0 + kRowsPerTake, band.end); ++y) {
           // The row's pixels to cast two at a time (BlockCaster::cast_pair: the same colours as
-          // one at a time), the last one alone.
+          // one at a time), the last one alone; with a mask only within its columns.
           const auto depths = [&](int x) { return mask ? mask->depths(x, y) : kAllDepths; };
+          const glm::ivec2 columns = mask ? mask->columns(y) : glm::ivec2(rect.x0, rect.x1);
           int waiting = -1;
-          for (int x = rect.x0; x < rect.x1; ++x) {
+          for (int x = columns.x; x < columns.y; ++x) {
             if (mask && !mask->marked(x, y)) continue;
             ++local.rays_cast;
             if (waiting < 0) {

@@ -217,15 +217,17 @@ std::vector<ContributionMask::Mark> ContributionMask::collect_marks(const Camera
   return marks;
 }
 
-// Per row of the rect, the columns [x, y) that some node's Mark::rays covers: the only pixels
-// whose rays mark_rays tests.
-std::vector<glm::ivec2> ContributionMask::column_spans(const std::vector<Mark>& marks) const {
+// The only pixels that mark_rays or mark_rect may mark, and (perspective) whose rays
+// set_up_rays prepares.
+std::vector<glm::ivec2> ContributionMask::column_spans(const std::vector<Mark>& marks,
+                                                       bool perspective) const {
   std::vector<glm::ivec2> spans(static_cast<std::size_t>(rect_.height()),
                                 glm::ivec2(rect_.x1, rect_.x0));
   for (const Mark& m : marks) {
-    for (int y = m.rays.y0; y < m.rays.y1; ++y) {
+    const Rect& r = perspective ? m.rays : m.rect;
+    for (int y = r.y0; y < r.y1; ++y) {
       glm::ivec2& span = spans[static_cast<std::size_t>(y - rect_.y0)];
-      span = {std::min(span.x, m.rays.x0), std::max(span.y, m.rays.x1)};
+      span = {std::min(span.x, r.x0), std::max(span.y, r.x1)};
     }
   }
   return spans;
@@ -236,10 +238,9 @@ void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, int
   std::vector<Mark> marks = collect_marks(camera, caster, threads, stats);
   const bool perspective = !camera.spec().orthographic;
   std::vector<float> ray_data;
-  std::vector<glm::ivec2> spans;
+  spans_ = column_spans(marks, perspective);
   if (perspective) {
     ray_data.resize(4 * near_.size());
-    spans = column_spans(marks);
     // Nearest first; ties broken by the box, so the order (and which pixel tests the depth
     // check saves) is the same whatever order the threads collected the nodes in.
     std::sort(marks.begin(), marks.end(), [](const Mark& a, const Mark& b) {
@@ -255,7 +256,7 @@ void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, int
       [&](RenderStats&) {
         const int phase = next_phase++;
         if (perspective) {
-          set_up_rays(camera, phase, threads, spans, ray_data);
+          set_up_rays(camera, phase, threads, spans_, ray_data);
           mark_rays(camera, caster.grid(), marks, ray_data, phase, threads);
         } else {
           // Every pixel of a node's rectangle, with the node's depth range.
@@ -279,6 +280,7 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
   if (settings.mode == RenderMode::Iso && settings.step_vox > 1.0f) {
     std::fill(near_.begin(), near_.end(), -std::numeric_limits<float>::infinity());
     std::fill(far_.begin(), far_.end(), std::numeric_limits<float>::infinity());
+    spans_.assign(static_cast<std::size_t>(rect.height()), glm::ivec2(rect.x0, rect.x1));
   } else {
     mark(camera, caster, threads, worker_stats);
   }

@@ -43,6 +43,8 @@ class ContributionMask {
   bool inside(int x, int y) const { return rect_.contains(x, y); }
   // Whether pixel (x, y) (global, inside the rect) may be non-empty.
   bool marked(int x, int y) const { return near_[index(x, y)] <= far_[index(x, y)]; }
+  // For row y (inside the rect), columns [x, y) outside which no pixel of the row is marked.
+  glm::ivec2 columns(int y) const { return spans_[static_cast<std::size_t>(y - rect_.y0)]; }
   // Whether any pixel of [x0, x1) x [y0, y1) (global, clipped to the rect) is marked; only with
   // box_queries.
   bool any(int x0, int y0, int x1, int y1) const;
@@ -75,7 +77,9 @@ class ContributionMask {
 
   std::vector<Mark> collect_marks(const Camera& camera, const BlockCaster& caster, int threads,
                                   RenderStats& stats) const;
-  std::vector<glm::ivec2> column_spans(const std::vector<Mark>& marks) const;
+  // Per row of the rect, the columns [x, y) that the marks' pixels to test cover (Mark::rays with
+  // a perspective camera, else Mark::rect).
+  std::vector<glm::ivec2> column_spans(const std::vector<Mark>& marks, bool perspective) const;
   // Marks the pixels and depths of every node that may contribute, with `threads` threads.
   void mark(const Camera& camera, const BlockCaster& caster, int threads, RenderStats& stats);
   // Rows y of the rect with (y - rect.y0) % stride == phase only.
@@ -91,7 +95,8 @@ class ContributionMask {
   int w_;
   // Per pixel, the depths; a pixel is marked when near <= far (unmarked: inf, -inf).
   std::vector<float> near_, far_;
-  std::vector<int> sums_;  // with box_queries: marked pixels above and left of each corner
+  std::vector<glm::ivec2> spans_;  // per row, column_spans
+  std::vector<int> sums_;          // with box_queries: marked pixels above and left of each corner
 };
 
 }  // namespace deltacast::detail

@@ -275,7 +275,8 @@ TEST(ContributionMask, DepthsHoldEverySampleThatMayContribute) {
 }
 
 // Built by several threads (subtrees taken in turn, rows interleaved), the mask marks the same
-// pixels with the same depths as one thread does: each pixel's depths are a min and a max.
+// pixels with the same depths as one thread does: each pixel's depths are a min and a max. Every
+// marked pixel lies within its row's columns.
 TEST(ContributionMask, EveryThreadCountGivesTheSameMask) {
   const GridInfo grid = unit_cube_grid({45, 38, 33});
   const Box3i all{glm::ivec3(0), grid.dims};
@@ -298,6 +299,9 @@ TEST(ContributionMask, EveryThreadCountGivesTheSameMask) {
           for (int x = rect.x0; x < rect.x1; ++x) {
             ASSERT_EQ(many.marked(x, y), one.marked(x, y)) << view.name << " " << x << "," << y;
             if (!one.marked(x, y)) continue;
+            // The renderer casts only within the row's columns.
+            ASSERT_TRUE(x >= one.columns(y).x && x < one.columns(y).y) << view.name << " " << x;
+            ASSERT_TRUE(x >= many.columns(y).x && x < many.columns(y).y) << view.name << " " << x;
             ASSERT_EQ(many.depths(x, y), one.depths(x, y)) << view.name << " " << x << "," << y;
           }
         }
