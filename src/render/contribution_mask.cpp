@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <tuple>
 
 #include <emmintrin.h>
@@ -61,10 +62,9 @@ Rect ContributionMask::ray_rect(const Camera& camera, const Box3f& grown, const 
 // keeps a ray lying inside the slab and drops one outside) and |heading|, the factor from the
 // heading's parameter to the distance t along the normalised ray; four planes of near_.size().
 void ContributionMask::set_up_rays(const Camera& camera, int phase, int stride,
-                                   const std::vector<glm::ivec2>& spans,
-                                   std::vector<float>& ray_data) const {
+                                   const std::vector<glm::ivec2>& spans, float* ray_data) const {
   const std::size_t px = near_.size();
-  float* const ix = ray_data.data();
+  float* const ix = ray_data;
   float* const iy = ix + px;
   float* const iz = iy + px;
   float* const len = iz + px;
@@ -90,10 +90,10 @@ void ContributionMask::set_up_rays(const Camera& camera, int phase, int stride,
 // on both sides is not tested again (the node's depth range holds the stretch, so the min and the
 // max would not change: the result does not depend on the order).
 void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
-                                 const std::vector<Mark>& marks, const std::vector<float>& ray_data,
-                                 int phase, int stride) {
+                                 const std::vector<Mark>& marks, const float* ray_data, int phase,
+                                 int stride) {
   const std::size_t px = near_.size();
-  const float* const ix = ray_data.data();
+  const float* const ix = ray_data;
   const float* const iy = ix + px;
   const float* const iz = iy + px;
   const float* const len = iz + px;
@@ -237,10 +237,11 @@ void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, int
                             RenderStats& stats) {
   std::vector<Mark> marks = collect_marks(camera, caster, threads, stats);
   const bool perspective = !camera.spec().orthographic;
-  std::vector<float> ray_data;
+  // Written (set_up_rays) and read (mark_rays) only within the rows' columns: left uninitialised.
+  std::unique_ptr<float[]> ray_data;
   spans_ = column_spans(marks, perspective);
   if (perspective) {
-    ray_data.resize(4 * near_.size());
+    ray_data.reset(new float[4 * near_.size()]);
     // Nearest first; ties broken by the box, so the order (and which pixel tests the depth
     // check saves) is the same whatever order the threads collected the nodes in.
     std::sort(marks.begin(), marks.end(), [](const Mark& a, const Mark& b) {
@@ -256,8 +257,8 @@ void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, int
       [&](RenderStats&) {
         const int phase = next_phase++;
         if (perspective) {
-          set_up_rays(camera, phase, threads, spans_, ray_data);
-          mark_rays(camera, caster.grid(), marks, ray_data, phase, threads);
+          set_up_rays(camera, phase, threads, spans_, ray_data.get());
+          mark_rays(camera, caster.grid(), marks, ray_data.get(), phase, threads);
         } else {
           // Every pixel of a node's rectangle, with the node's depth range.
           for (const Mark& m : marks) mark_rect(m, phase, threads);

@@ -85,9 +85,9 @@ class ContributionMask {
   // Rows y of the rect with (y - rect.y0) % stride == phase only.
   void mark_rect(const Mark& m, int phase, int stride);
   void set_up_rays(const Camera& camera, int phase, int stride,
-                   const std::vector<glm::ivec2>& spans, std::vector<float>& ray_data) const;
+                   const std::vector<glm::ivec2>& spans, float* ray_data) const;
   void mark_rays(const Camera& camera, const GridInfo& grid, const std::vector<Mark>& marks,
-                 const std::vector<float>& ray_data, int phase, int stride);
+                 const float* ray_data, int phase, int stride);
   // The first row of [y0, y1) in the rows of `phase`.
   int first_row(int y0, int phase, int stride) const;
 
