@@ -2,15 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include <limits>
 
 #include <glm/gtc/quaternion.hpp>
 
-#include <xmmintrin.h>
+#include <emmintrin.h>
 
 #include "deltacast/check.h"
+#include "floor_lanes.h"
 
 namespace deltacast {
 
@@ -161,32 +163,46 @@ bool Camera::screen_extent(const Box3f& box, glm::vec2* lo, glm::vec2* hi) const
   return corners(box, lo, hi, &t_lo, &t_hi);
 }
 
+glm::vec2 Camera::depths_of(const Box3f& box, float t_lo, float t_hi) const {
+  if (!spec_.orthographic) {
+    // The nearest point of the box, which need not be a corner, and a bound on the farthest:
+    // the centre's distance plus half the diagonal.
+    t_lo = glm::length(glm::clamp(spec_.eye, box.lo, box.hi) - spec_.eye);
+    t_hi = glm::length(0.5f * (box.lo + box.hi) - spec_.eye) + 0.5f * glm::length(box.hi - box.lo);
+  }
+  // Relative slack for the rounding of these sums and of the rays' own positions.
+  const float slack =
+      1e-4f * (std::abs(t_lo) + std::abs(t_hi) + glm::length(box.hi - box.lo)) + 1e-6f;
+  return {t_lo - slack, t_hi + slack};
+}
+
+glm::vec2 Camera::depth_range(const Box3f& box) const {
+  float t_lo = 0.0f, t_hi = 0.0f;
+  if (spec_.orthographic) {
+    glm::vec2 lo(0.0f), hi(0.0f);
+    corners(box, &lo, &hi, &t_lo, &t_hi);
+  }
+  return depths_of(box, t_lo, t_hi);
+}
+
 Rect Camera::bounding_rect(const Box3f& box, glm::vec2* depths) const {
   glm::vec2 lo(0.0f), hi(0.0f);
   float t_lo = 0.0f, t_hi = 0.0f;
   const bool seen = corners(box, &lo, &hi, &t_lo, &t_hi);
-  if (depths) {
-    if (!spec_.orthographic) {
-      // The nearest point of the box, which need not be a corner, and a bound on the farthest:
-      // the centre's distance plus half the diagonal.
-      t_lo = glm::length(glm::clamp(spec_.eye, box.lo, box.hi) - spec_.eye);
-      t_hi =
-          glm::length(0.5f * (box.lo + box.hi) - spec_.eye) + 0.5f * glm::length(box.hi - box.lo);
-    }
-    // Relative slack for the rounding of these sums and of the rays' own positions.
-    const float slack =
-        1e-4f * (std::abs(t_lo) + std::abs(t_hi) + glm::length(box.hi - box.lo)) + 1e-6f;
-    *depths = {t_lo - slack, t_hi + slack};
-  }
+  if (depths) *depths = depths_of(box, t_lo, t_hi);
   if (!seen) return screen();
   // Pixel x is covered when its centre x + 0.5 lies in [lo, hi]; one pixel of slack absorbs the
-  // difference between projected corners and the rays actually cast.
-  const float kMax = 1e9f;
-  lo = glm::clamp(lo, glm::vec2(-kMax), glm::vec2(kMax));
-  hi = glm::clamp(hi, glm::vec2(-kMax), glm::vec2(kMax));
-  const Rect r{
-      static_cast<int>(std::floor(lo.x - 0.5f)) - 1, static_cast<int>(std::floor(lo.y - 0.5f)) - 1,
-      static_cast<int>(std::ceil(hi.x - 0.5f)) + 2, static_cast<int>(std::ceil(hi.y - 0.5f)) + 2};
+  // difference between projected corners and the rays actually cast. The four roundings at once,
+  // ceil(a) as -floor(-a).
+  const __m128 k_max = _mm_set1_ps(1e9f), half = _mm_set1_ps(0.5f);
+  const __m128 edges = _mm_sub_ps(_mm_min_ps(_mm_max_ps(_mm_setr_ps(lo.x, lo.y, hi.x, hi.y),
+                                                        _mm_sub_ps(_mm_setzero_ps(), k_max)),
+                                             k_max),
+                                  half);
+  const __m128 v = _mm_xor_ps(edges, _mm_setr_ps(0.0f, 0.0f, -0.0f, -0.0f));
+  alignas(16) std::int32_t f[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(f), detail::floor_lanes(v));
+  const Rect r{f[0] - 1, f[1] - 1, 2 - f[2], 2 - f[3]};
   return intersect(r, screen());
 }
 

@@ -10,6 +10,7 @@
 #include <emmintrin.h>
 
 #include "deltacast/check.h"
+#include "floor_lanes.h"
 #include "workers.h"
 
 namespace deltacast::detail {
@@ -48,14 +49,18 @@ Rect ContributionMask::ray_rect(const Camera& camera, const Box3f& grown, const 
   glm::vec2 lo(0.0f), hi(0.0f);
   if (!camera.screen_extent(grown, &lo, &hi)) return rect;
   // Pixel x's ray goes through x + 0.5. The slack is orders of magnitude above the rounding of
-  // the corners' projection and of the slab test.
+  // the corners' projection and of the slab test. The four roundings at once, ceil(a) as
+  // -floor(-a).
   const glm::vec2 slack = 0.05f + 1e-5f * glm::max(glm::abs(lo), glm::abs(hi));
-  const float kMax = 1e9f;
-  lo = glm::clamp(lo - slack - 0.5f, glm::vec2(-kMax), glm::vec2(kMax));
-  hi = glm::clamp(hi + slack - 0.5f, glm::vec2(-kMax), glm::vec2(kMax));
-  const Rect r{static_cast<int>(std::ceil(lo.x)), static_cast<int>(std::ceil(lo.y)),
-               static_cast<int>(std::floor(hi.x)) + 1, static_cast<int>(std::floor(hi.y)) + 1};
-  return intersect(r, rect);
+  lo = lo - slack - 0.5f;
+  hi = hi + slack - 0.5f;
+  const __m128 k_max = _mm_set1_ps(1e9f);
+  const __m128 edges = _mm_min_ps(
+      _mm_max_ps(_mm_setr_ps(lo.x, lo.y, hi.x, hi.y), _mm_sub_ps(_mm_setzero_ps(), k_max)), k_max);
+  alignas(16) std::int32_t f[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(f),
+                  floor_lanes(_mm_xor_ps(edges, _mm_setr_ps(-0.0f, -0.0f, 0.0f, 0.0f))));
+  return intersect({-f[0], -f[1], f[2] + 1, f[3] + 1}, rect);
 }
 
 // Per pixel: 1 / heading per axis (a zero component's a huge number of its sign, so the slab test
@@ -178,9 +183,10 @@ std::vector<ContributionMask::Mark> ContributionMask::collect_marks(const Camera
     if (skip[offset] != 0) return;
     Mark m;
     m.box = octree.node_world_box(grid, level, node);
-    m.rect = intersect(camera.bounding_rect(m.box, &m.depths), rect_);
+    m.rect = intersect(camera.bounding_rect(m.box), rect_);
     if (m.rect.empty()) return;
     if (level == 0 || m.rect.area() <= kMarkWholeAreaPx || whole[offset] != 0) {
+      m.depths = camera.depth_range(m.box);
       if (perspective) m.rays = ray_rect(camera, {m.box.lo - grow, m.box.hi + grow}, m.rect);
       out.push_back(m);
       return;

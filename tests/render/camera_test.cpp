@@ -146,6 +146,7 @@ TEST(Camera, BoundingRectIsThatOfTheProjectedCorners) {
         glm::vec2 depths;
         const Rect rect = camera.bounding_rect(box, &depths);
         EXPECT_EQ(camera.bounding_rect(box), rect);
+        EXPECT_EQ(camera.depth_range(box), depths);
         if (!seen) {
           ++behind;
           EXPECT_EQ(rect, camera.screen()) << i;

@@ -67,6 +67,8 @@ class Camera {
   // perspective eye and a bound on its farthest, or its corners' extent along an orthographic
   // view. Conservative, with slack for rounding.
   Rect bounding_rect(const Box3f& box, glm::vec2* depths) const;
+  // Those depths alone.
+  glm::vec2 depth_range(const Box3f& box) const;
 
   // The extent on screen of the box's corners as project() places them, [*lo, *hi] in continuous
   // pixel coordinates; false when part of the box is not in front of a perspective eye. For a
@@ -88,6 +90,8 @@ class Camera {
   // *t_lo, *t_hi; false when a corner is not in front of a perspective eye (*lo, *hi then
   // meaningless).
   bool corners(const Box3f& box, glm::vec2* lo, glm::vec2* hi, float* t_lo, float* t_hi) const;
+  // bounding_rect's depths, from the corners' extent along an orthographic view.
+  glm::vec2 depths_of(const Box3f& box, float t_lo, float t_hi) const;
 
   // Pixel column x's and row y's offsets on the image plane at unit distance (or, orthographic,
   // in world units), as ray() takes them.
