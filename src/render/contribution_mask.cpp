@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <tuple>
+#include <utility>
 
 #include <emmintrin.h>
 
@@ -28,6 +30,44 @@ glm::vec3 slab_growth(const GridInfo& grid) {
   return 0.01f * glm::abs(grid.spacing);
 }
 }  // namespace
+
+// The marks' indices by near depth, ties broken by the box, so the order is the same whatever
+// order the threads collected the nodes in: a radix sort of the depths' bits (ordered as the
+// floats are; -0 before +0), then the rare runs of equal depths sorted by their boxes.
+std::vector<std::uint32_t> ContributionMask::nearest_first(const std::vector<Mark>& marks) {
+  const std::size_t n = marks.size();
+  std::vector<std::uint64_t> keys(n), spare(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t u = 0;
+    std::memcpy(&u, &marks[i].depths.x, sizeof u);
+    u = (u & 0x80000000u) != 0 ? ~u : (u | 0x80000000u);
+    keys[i] = (std::uint64_t{u} << 32) | i;
+  }
+  for (int shift = 32; shift < 64; shift += 8) {
+    std::size_t count[257] = {};
+    for (const std::uint64_t k : keys) ++count[((k >> shift) & 0xff) + 1];
+    for (int b = 0; b < 256; ++b) count[b + 1] += count[b];
+    for (const std::uint64_t k : keys) spare[count[(k >> shift) & 0xff]++] = k;
+    keys.swap(spare);
+  }
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(keys[i]);
+  const auto box_less = [&](std::uint32_t a, std::uint32_t b) {
+    const Box3f &p = marks[a].box, &q = marks[b].box;
+    return std::tie(p.lo.x, p.lo.y, p.lo.z, p.hi.x, p.hi.y, p.hi.z) <
+           std::tie(q.lo.x, q.lo.y, q.lo.z, q.hi.x, q.hi.y, q.hi.z);
+  };
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i + 1;
+    while (j < n && (keys[j] >> 32) == (keys[i] >> 32)) ++j;
+    if (j - i > 1) {
+      std::sort(order.begin() + static_cast<std::ptrdiff_t>(i),
+                order.begin() + static_cast<std::ptrdiff_t>(j), box_less);
+    }
+    i = j;
+  }
+  return order;
+}
 
 int ContributionMask::first_row(int y0, int phase, int stride) const {
   const int r = ((y0 - rect_.y0) % stride + stride) % stride;
@@ -248,13 +288,11 @@ void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, int
   spans_ = column_spans(marks, perspective);
   if (perspective) {
     ray_data.reset(new float[4 * near_.size()]);
-    // Nearest first; ties broken by the box, so the order (and which pixel tests the depth
-    // check saves) is the same whatever order the threads collected the nodes in.
-    std::sort(marks.begin(), marks.end(), [](const Mark& a, const Mark& b) {
-      return std::tie(a.depths.x, a.box.lo.x, a.box.lo.y, a.box.lo.z, a.box.hi.x, a.box.hi.y,
-                      a.box.hi.z) < std::tie(b.depths.x, b.box.lo.x, b.box.lo.y, b.box.lo.z,
-                                             b.box.hi.x, b.box.hi.y, b.box.hi.z);
-    });
+    // Nearest first (which pixel tests the depth check saves depends on it, not the mask).
+    std::vector<Mark> sorted;
+    sorted.reserve(marks.size());
+    for (const std::uint32_t i : nearest_first(marks)) sorted.push_back(marks[i]);
+    marks = std::move(sorted);
   }
   // Each thread marks the rows of its phase, so no two write the same pixel.
   std::atomic<int> next_phase{0};

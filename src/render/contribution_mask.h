@@ -75,6 +75,7 @@ class ContributionMask {
     Rect rays;  // perspective: the pixels of rect whose rays may meet the grown box
   };
 
+  static std::vector<std::uint32_t> nearest_first(const std::vector<Mark>& marks);
   std::vector<Mark> collect_marks(const Camera& camera, const BlockCaster& caster, int threads,
                                   RenderStats& stats) const;
   // Per row of the rect, the columns [x, y) that the marks' pixels to test cover (Mark::rays with
