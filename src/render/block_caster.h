@@ -6,6 +6,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -112,6 +113,14 @@ class BlockCaster {
   // Per octree node: 1 when every brick in it may contribute (skippable() == 0 throughout).
   const std::vector<std::uint8_t>& whole() const { return whole_; }
   const MinMaxOctree* octree() const { return octree_; }
+  // octree()->node_world_box(grid(), level, node), from per-axis tables made with the skip tables.
+  Box3f node_box(int level, const glm::ivec3& node) const {
+    const std::vector<glm::vec2>* c = node_coords_[static_cast<std::size_t>(level)].data();
+    const glm::vec2 x = c[0][static_cast<std::size_t>(node.x)];
+    const glm::vec2 y = c[1][static_cast<std::size_t>(node.y)];
+    const glm::vec2 z = c[2][static_cast<std::size_t>(node.z)];
+    return {{x.x, y.x, z.x}, {x.y, y.y, z.y}};
+  }
 
   // Whether dvr rays go eight samples at a time (AVX2, when the processor has it; the default)
   // or four (SSE2). Both give bit-identical results; this is for tests and benchmarks to compare.
@@ -252,6 +261,8 @@ class BlockCaster {
   bool wide_ = false;
   bool widest_ = false;
   std::vector<glm::ivec3> counts_;
+  // Per level and axis, per node index along it: the node's world box (lo, hi) on that axis.
+  std::vector<std::array<std::vector<glm::vec2>, 3>> node_coords_;
   int bricks_x_ = 0, bricks_y_ = 0;    // level-0 node counts
   glm::ivec3 lo_{0};                   // the octree's (and the block's) voxel box lo
   __m128i lo4_ = _mm_setzero_si128();  // lo_, lane 3 zero

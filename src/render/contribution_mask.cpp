@@ -222,7 +222,7 @@ std::vector<ContributionMask::Mark> ContributionMask::collect_marks(const Camera
     const std::size_t offset = octree.node_offset(level, node);
     if (skip[offset] != 0) return;
     Mark m;
-    m.box = octree.node_world_box(grid, level, node);
+    m.box = caster.node_box(level, node);
     m.rect = intersect(camera.bounding_rect(m.box), rect_);
     if (m.rect.empty()) return;
     if (level == 0 || m.rect.area() <= kMarkWholeAreaPx || whole[offset] != 0) {

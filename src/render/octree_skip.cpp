@@ -88,6 +88,20 @@ void BlockCaster::build_skip_tables() {
   for (int level = 0; level < octree_->levels(); ++level) {
     counts_.push_back(octree_->node_counts(level));
   }
+  // node_world_box takes each axis from the node's index along it alone.
+  node_coords_.resize(counts_.size());
+  for (int level = 0; level < octree_->levels(); ++level) {
+    for (int a = 0; a < 3; ++a) {
+      std::vector<glm::vec2>& c =
+          node_coords_[static_cast<std::size_t>(level)][static_cast<std::size_t>(a)];
+      for (int i = 0; i < counts_[static_cast<std::size_t>(level)][a]; ++i) {
+        glm::ivec3 node(0);
+        node[a] = i;
+        const Box3f box = octree_->node_world_box(grid(), level, node);
+        c.emplace_back(box.lo[a], box.hi[a]);
+      }
+    }
+  }
   bricks_x_ = counts_[0].x;
   bricks_y_ = counts_[0].y;
   set_skip_flags();

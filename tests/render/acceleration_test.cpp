@@ -314,12 +314,14 @@ TEST(ContributionMask, EveryThreadCountGivesTheSameMask) {
 
 // The mask slab-tests only the pixels of a node's ray_rect: every other pixel of the node's
 // rectangle has a ray that misses the grown box in that test, for nodes of every level, seen
-// from far, from inside the volume and close up (a voxel tens of pixels wide).
+// from far, from inside the volume and close up (a voxel tens of pixels wide). The caster's
+// node boxes are the octree's.
 TEST(ContributionMask, RaysOutsideTheRayRectMissTheGrownBox) {
   const GridInfo grid = unit_cube_grid({45, 38, 33});
   const Box3i all{glm::ivec3(0), grid.dims};
   const VoxelBlock whole(grid, all, sample_field(default_gaussian_field(), grid, all));
   const MinMaxOctree octree(whole);
+  const detail::BlockCaster caster(whole, &octree, all, RenderSettings{});
   const glm::vec3 grow = 0.01f * glm::abs(grid.spacing);
   std::vector<View> all_views = views(grid, 48, 40);
   View close = all_views[0];
@@ -339,6 +341,8 @@ TEST(ContributionMask, RaysOutsideTheRayRectMissTheGrownBox) {
         for (int y = 0; y < n.y; ++y) {
           for (int x = 0; x < n.x; ++x) {
             const Box3f box = octree.node_world_box(grid, level, {x, y, z});
+            const Box3f cast_box = caster.node_box(level, {x, y, z});
+            ASSERT_TRUE(cast_box.lo == box.lo && cast_box.hi == box.hi) << level;
             const Box3f grown{box.lo - grow, box.hi + grow};
             const Rect rect = camera.bounding_rect(box);
             const Rect rays = detail::ContributionMask::ray_rect(camera, grown, rect);
