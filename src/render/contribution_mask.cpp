@@ -69,13 +69,8 @@ std::vector<std::uint32_t> ContributionMask::nearest_first(const std::vector<Mar
   return order;
 }
 
-int ContributionMask::first_row(int y0, int phase, int stride) const {
-  const int r = ((y0 - rect_.y0) % stride + stride) % stride;
-  return y0 + (phase - r + stride) % stride;
-}
-
-void ContributionMask::mark_rect(const Mark& m, int phase, int stride) {
-  for (int y = first_row(m.rect.y0, phase, stride); y < m.rect.y1; y += stride) {
+void ContributionMask::mark_rect(const Mark& m, glm::ivec2 rows) {
+  for (int y = std::max(m.rect.y0, rows.x); y < std::min(m.rect.y1, rows.y); ++y) {
     float* near = near_.data() + index(m.rect.x0, y);
     float* far = far_.data() + index(m.rect.x0, y);
     for (int x = 0; x < m.rect.width(); ++x) {
@@ -106,14 +101,14 @@ Rect ContributionMask::ray_rect(const Camera& camera, const Box3f& grown, const 
 // Per pixel: 1 / heading per axis (a zero component's a huge number of its sign, so the slab test
 // keeps a ray lying inside the slab and drops one outside) and |heading|, the factor from the
 // heading's parameter to the distance t along the normalised ray; four planes of near_.size().
-void ContributionMask::set_up_rays(const Camera& camera, int phase, int stride,
+void ContributionMask::set_up_rays(const Camera& camera, glm::ivec2 rows,
                                    const std::vector<glm::ivec2>& spans, float* ray_data) const {
   const std::size_t px = near_.size();
   float* const ix = ray_data;
   float* const iy = ix + px;
   float* const iz = iy + px;
   float* const len = iz + px;
-  for (int y = first_row(rect_.y0, phase, stride); y < rect_.y1; y += stride) {
+  for (int y = rows.x; y < rows.y; ++y) {
     const glm::ivec2 span = spans[static_cast<std::size_t>(y - rect_.y0)];
     for (int x = span.x; x < span.y; ++x) {
       const glm::vec3 h = camera.heading(x, y);
@@ -135,8 +130,8 @@ void ContributionMask::set_up_rays(const Camera& camera, int phase, int stride,
 // on both sides is not tested again (the node's depth range holds the stretch, so the min and the
 // max would not change: the result does not depend on the order).
 void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
-                                 const std::vector<Mark>& marks, const float* ray_data, int phase,
-                                 int stride) {
+                                 const std::vector<Mark>& marks, const float* ray_data,
+                                 glm::ivec2 rows) {
   const std::size_t px = near_.size();
   const float* const ix = ray_data;
   const float* const iy = ix + px;
@@ -146,7 +141,7 @@ void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
   const glm::vec3 grow = slab_growth(grid);
   for (const Mark& m : marks) {
     const glm::vec3 lo = m.box.lo - grow - eye, hi = m.box.hi + grow - eye;
-    for (int y = first_row(m.rays.y0, phase, stride); y < m.rays.y1; y += stride) {
+    for (int y = std::max(m.rays.y0, rows.x); y < std::min(m.rays.y1, rows.y); ++y) {
       const std::size_t row = index(m.rays.x0, y);
       const auto count = static_cast<std::size_t>(m.rays.width());
       float* const near = near_.data() + row;
@@ -294,18 +289,23 @@ void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, int
     for (const std::uint32_t i : nearest_first(marks)) sorted.push_back(marks[i]);
     marks = std::move(sorted);
   }
-  // Each thread marks the rows of its phase, so no two write the same pixel.
-  std::atomic<int> next_phase{0};
+  // Each thread marks a band of rows of its own, so no two write the same pixel: most nodes' rows
+  // lie in one band.
+  std::atomic<int> next_band{0};
   detail::run_workers(
       threads,
       [&](RenderStats&) {
-        const int phase = next_phase++;
+        const int band = next_band++;
+        const auto edge = [&](int b) {
+          return rect_.y0 + static_cast<int>(std::int64_t{rect_.height()} * b / threads);
+        };
+        const glm::ivec2 rows(edge(band), edge(band + 1));
         if (perspective) {
-          set_up_rays(camera, phase, threads, spans_, ray_data.get());
-          mark_rays(camera, caster.grid(), marks, ray_data.get(), phase, threads);
+          set_up_rays(camera, rows, spans_, ray_data.get());
+          mark_rays(camera, caster.grid(), marks, ray_data.get(), rows);
         } else {
           // Every pixel of a node's rectangle, with the node's depth range.
-          for (const Mark& m : marks) mark_rect(m, phase, threads);
+          for (const Mark& m : marks) mark_rect(m, rows);
         }
       },
       stats);

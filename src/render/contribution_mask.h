@@ -32,7 +32,7 @@ namespace deltacast::detail {
 // (BlockCaster::cast, with two samples of margin) with the same result.
 //
 // With threads > 1 the nodes to mark are collected and the pixels marked by that many threads
-// (the subtrees below the top levels taken in turn, the rows interleaved); every pixel's depths
+// (the subtrees below the top levels taken in turn, then a band of rows each); every pixel's depths
 // are a min and a max over the same nodes, so the mask does not depend on the thread count. The
 // CPU time of the threads started for it goes to stats->worker_cpu_s.
 class ContributionMask {
@@ -83,14 +83,12 @@ class ContributionMask {
   std::vector<glm::ivec2> column_spans(const std::vector<Mark>& marks, bool perspective) const;
   // Marks the pixels and depths of every node that may contribute, with `threads` threads.
   void mark(const Camera& camera, const BlockCaster& caster, int threads, RenderStats& stats);
-  // Rows y of the rect with (y - rect.y0) % stride == phase only.
-  void mark_rect(const Mark& m, int phase, int stride);
-  void set_up_rays(const Camera& camera, int phase, int stride,
-                   const std::vector<glm::ivec2>& spans, float* ray_data) const;
+  // Rows [rows.x, rows.y) of the rect only.
+  void mark_rect(const Mark& m, glm::ivec2 rows);
+  void set_up_rays(const Camera& camera, glm::ivec2 rows, const std::vector<glm::ivec2>& spans,
+                   float* ray_data) const;
   void mark_rays(const Camera& camera, const GridInfo& grid, const std::vector<Mark>& marks,
-                 const float* ray_data, int phase, int stride);
-  // The first row of [y0, y1) in the rows of `phase`.
-  int first_row(int y0, int phase, int stride) const;
+                 const float* ray_data, glm::ivec2 rows);
 
   Rect rect_;
   int w_;
