@@ -79,16 +79,23 @@ TEST(Camera, ProjectInvertsRay) {
   }
 }
 
+// A 96x80 view of the unit cube's centre from `eye`, perspective or orthographic (height 1.5).
+CameraSpec centre_view(const glm::vec3& eye, bool ortho, const glm::vec3& up) {
+  CameraSpec spec;
+  spec.eye = eye;
+  spec.look_at = {0.5f, 0.5f, 0.5f};
+  spec.up = up;
+  spec.orthographic = ortho;
+  spec.ortho_height = 1.5f;
+  spec.width_px = 96;
+  spec.height_px = 80;
+  return spec;
+}
+
 TEST(Camera, BoundingRectHoldsEveryPixelWhoseRayMeetsTheBox) {
   const Box3f box{{0.2f, 0.3f, 0.1f}, {0.6f, 0.5f, 0.45f}};
   for (bool ortho : {false, true}) {
-    CameraSpec spec;
-    spec.eye = {1.9f, 1.2f, 2.4f};
-    spec.look_at = {0.5f, 0.5f, 0.5f};
-    spec.orthographic = ortho;
-    spec.ortho_height = 1.5f;
-    spec.width_px = 96;
-    spec.height_px = 80;
+    const CameraSpec spec = centre_view({1.9f, 1.2f, 2.4f}, ortho, {0.0f, 1.0f, 0.0f});
     const Camera camera(spec);
     const Rect rect = camera.bounding_rect(box);
     int hits = 0;
@@ -115,15 +122,7 @@ TEST(Camera, BoundingRectIsThatOfTheProjectedCorners) {
   int in_front = 0, behind = 0;
   for (bool ortho : {false, true}) {
     for (const glm::vec3 eye : {glm::vec3(1.9f, 1.2f, 2.4f), glm::vec3(0.5f, -2.5f, 0.7f)}) {
-      CameraSpec spec;
-      spec.eye = eye;
-      spec.look_at = {0.5f, 0.5f, 0.5f};
-      spec.up = {0.0f, 0.0f, 1.0f};
-      spec.orthographic = ortho;
-      spec.ortho_height = 1.5f;
-      spec.width_px = 96;
-      spec.height_px = 80;
-      const Camera camera(spec);
+      const Camera camera(centre_view(eye, ortho, {0.0f, 0.0f, 1.0f}));
       for (int i = 0; i < 2000; ++i) {
         const glm::vec3 lo(coord(rng), coord(rng), coord(rng));
         const Box3f box{lo, lo + glm::vec3(size(rng), size(rng), size(rng))};
