@@ -95,9 +95,14 @@ TEST(CellSampler, GradientLanesEqualGradientIndex) {
     ASSERT_TRUE(sampler.quads());
     const glm::vec3 half_inv_spacing = 0.5f * (1.0f / grid.spacing);
     std::mt19937 rng(18);
-    // Within one voxel less than the block's reach, so that the reads at +-1 stay inside.
-    const glm::vec3 lo = glm::vec3(box.lo) + (box.lo == glm::ivec3(0) ? -0.5f : 1.0f);
-    const glm::vec3 hi = glm::vec3(box.hi - 1) + (box.hi == grid.dims ? 0.5f : -1.0f);
+    // Where the reads at +-1 voxel, each of a cell and the next, stay inside the block (a block
+    // face that is the volume's clamps there).
+    glm::vec3 lo, hi;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = box.lo[a] == 0 ? -0.5f : static_cast<float>(box.lo[a]) + 1.0f;
+      hi[a] = box.hi[a] == grid.dims[a] ? static_cast<float>(box.hi[a]) - 0.5f
+                                        : static_cast<float>(box.hi[a]) - 3.0f;
+    }
     std::uniform_int_distribution<int> kind(0, 3);
     for (int i = 0; i < 20000; ++i) {
       glm::vec3 u;
