@@ -96,15 +96,17 @@ std::optional<glm::vec2> Camera::project(const glm::vec3& world) const {
 }
 
 Rect Camera::bounding_rect(const Box3f& box) const {
-  return bounding_rect(box, nullptr);
+  CornerExtent c;
+  float t_lo = 0.0f, t_hi = 0.0f;
+  corners(box, &c, &t_lo, &t_hi);
+  return rect_of(c);
 }
 
 // The eight corners in two sets of four lanes (corner c has bit 0 for x, 1 for y, 2 for z: the
 // low lanes lo.z, the high ones hi.z), each lane taking the operations project() takes for one
 // point, so every corner's screen position and depth are those of project() bit for bit. The
 // minima and maxima do not depend on the order of the corners.
-bool Camera::corners(const Box3f& box, glm::vec2* lo, glm::vec2* hi, float* t_lo,
-                     float* t_hi) const {
+bool Camera::corners(const Box3f& box, CornerExtent* c, float* t_lo, float* t_hi) const {
   const glm::vec3 e = spec_.eye;
   const __m128 dx =
       _mm_sub_ps(_mm_setr_ps(box.lo.x, box.hi.x, box.lo.x, box.hi.x), _mm_set1_ps(e.x));
@@ -120,6 +122,8 @@ bool Camera::corners(const Box3f& box, glm::vec2* lo, glm::vec2* hi, float* t_lo
   const __m128 big = _mm_set1_ps(std::numeric_limits<float>::max());
   __m128 lo_x = big, lo_y = big, hi_x = _mm_sub_ps(_mm_setzero_ps(), big), hi_y = hi_x;
   __m128 t_min = big, t_max = hi_x;
+  __m128 z_min = big, tan_x = _mm_setzero_ps(), tan_y = _mm_setzero_ps();
+  const __m128 sign = _mm_set1_ps(-0.0f);
   bool behind = false;
   const __m128 half_w = _mm_set1_ps(half_w_), half_h = _mm_set1_ps(half_h_);
   const __m128 one = _mm_set1_ps(1.0f), half = _mm_set1_ps(0.5f);
@@ -135,6 +139,9 @@ bool Camera::corners(const Box3f& box, glm::vec2* lo, glm::vec2* hi, float* t_lo
       if (_mm_movemask_ps(_mm_cmpgt_ps(z, _mm_set1_ps(1e-6f))) != 0xf) behind = true;
       px = _mm_div_ps(px, z);
       py = _mm_div_ps(py, z);
+      z_min = _mm_min_ps(z, z_min);
+      tan_x = _mm_max_ps(_mm_andnot_ps(sign, px), tan_x);
+      tan_y = _mm_max_ps(_mm_andnot_ps(sign, py), tan_y);
     }
     const __m128 sx = _mm_mul_ps(_mm_mul_ps(_mm_add_ps(_mm_div_ps(px, half_w), one), half), width);
     const __m128 sy = _mm_mul_ps(_mm_mul_ps(_mm_sub_ps(one, _mm_div_ps(py, half_h)), half), height);
@@ -151,16 +158,34 @@ bool Camera::corners(const Box3f& box, glm::vec2* lo, glm::vec2* hi, float* t_lo
     v = _mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
     return _mm_cvtss_f32(_mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1))));
   };
-  *lo = glm::vec2(lane_min(lo_x), lane_min(lo_y));
-  *hi = glm::vec2(lane_max(hi_x), lane_max(hi_y));
+  c->lo = glm::vec2(lane_min(lo_x), lane_min(lo_y));
+  c->hi = glm::vec2(lane_max(hi_x), lane_max(hi_y));
+  c->z_min = lane_min(z_min);
+  c->tan_max = glm::vec2(lane_max(tan_x), lane_max(tan_y));
+  c->seen = !behind;
   *t_lo = lane_min(t_min);
   *t_hi = lane_max(t_max);
-  return !behind;
+  return c->seen;
 }
 
-bool Camera::screen_extent(const Box3f& box, glm::vec2* lo, glm::vec2* hi) const {
-  float t_lo = 0.0f, t_hi = 0.0f;
-  return corners(box, lo, hi, &t_lo, &t_hi);
+// A corner p moved by d (|d| <= grow per axis) has its offset N = (p - eye).axis change by at most
+// g_axis = sum grow |axis| and its depth Z by at most g_f, so N / Z moves by at most
+// (g_axis Z + |N| g_f) / (Z (Z - g_f)) <= (g_axis + |N / Z| g_f) / (z_min - g_f).
+bool Camera::grown_extent(const CornerExtent& c, const glm::vec3& grow, glm::vec2* lo,
+                          glm::vec2* hi) const {
+  if (!c.seen || spec_.orthographic) return false;
+  const auto moved = [&](const glm::vec3& axis) { return glm::dot(grow, glm::abs(axis)); };
+  const float g_f = moved(forward_);
+  const float room = c.z_min - g_f;
+  if (!(room > 1e-6f)) return false;
+  const glm::vec2 tan((moved(right_) + c.tan_max.x * g_f) / room,
+                      (moved(up_) + c.tan_max.y * g_f) / room);
+  // Screen pixels per unit of N / Z along x and y.
+  const glm::vec2 px(0.5f * static_cast<float>(spec_.width_px) / half_w_,
+                     0.5f * static_cast<float>(spec_.height_px) / half_h_);
+  *lo = c.lo - tan * px;
+  *hi = c.hi + tan * px;
+  return true;
 }
 
 glm::vec2 Camera::depths_of(const Box3f& box, float t_lo, float t_hi) const {
@@ -179,18 +204,29 @@ glm::vec2 Camera::depths_of(const Box3f& box, float t_lo, float t_hi) const {
 glm::vec2 Camera::depth_range(const Box3f& box) const {
   float t_lo = 0.0f, t_hi = 0.0f;
   if (spec_.orthographic) {
-    glm::vec2 lo(0.0f), hi(0.0f);
-    corners(box, &lo, &hi, &t_lo, &t_hi);
+    CornerExtent c;
+    corners(box, &c, &t_lo, &t_hi);
   }
   return depths_of(box, t_lo, t_hi);
 }
 
 Rect Camera::bounding_rect(const Box3f& box, glm::vec2* depths) const {
-  glm::vec2 lo(0.0f), hi(0.0f);
+  CornerExtent c;
   float t_lo = 0.0f, t_hi = 0.0f;
-  const bool seen = corners(box, &lo, &hi, &t_lo, &t_hi);
+  corners(box, &c, &t_lo, &t_hi);
   if (depths) *depths = depths_of(box, t_lo, t_hi);
-  if (!seen) return screen();
+  return rect_of(c);
+}
+
+Rect Camera::bounding_rect(const Box3f& box, CornerExtent* extent) const {
+  float t_lo = 0.0f, t_hi = 0.0f;
+  corners(box, extent, &t_lo, &t_hi);
+  return rect_of(*extent);
+}
+
+Rect Camera::rect_of(const CornerExtent& c) const {
+  if (!c.seen) return screen();
+  const glm::vec2 lo = c.lo, hi = c.hi;
   // Pixel x is covered when its centre x + 0.5 lies in [lo, hi]; one pixel of slack absorbs the
   // difference between projected corners and the rays actually cast. The four roundings at once,
   // ceil(a) as -floor(-a).

@@ -80,9 +80,10 @@ void ContributionMask::mark_rect(const Mark& m, glm::ivec2 rows) {
   }
 }
 
-Rect ContributionMask::ray_rect(const Camera& camera, const Box3f& grown, const Rect& rect) {
+Rect ContributionMask::ray_rect(const Camera& camera, const Camera::CornerExtent& corners,
+                                const glm::vec3& grow, const Rect& rect) {
   glm::vec2 lo(0.0f), hi(0.0f);
-  if (!camera.screen_extent(grown, &lo, &hi)) return rect;
+  if (!camera.grown_extent(corners, grow, &lo, &hi)) return rect;
   // Pixel x's ray goes through x + 0.5. The slack is orders of magnitude above the rounding of
   // the corners' projection and of the slab test. The four roundings at once, ceil(a) as
   // -floor(-a).
@@ -218,11 +219,12 @@ std::vector<ContributionMask::Mark> ContributionMask::collect_marks(const Camera
     if (skip[offset] != 0) return;
     Mark m;
     m.box = caster.node_box(level, node);
-    m.rect = intersect(camera.bounding_rect(m.box), rect_);
+    Camera::CornerExtent corners;
+    m.rect = intersect(camera.bounding_rect(m.box, &corners), rect_);
     if (m.rect.empty()) return;
     if (level == 0 || m.rect.area() <= kMarkWholeAreaPx || whole[offset] != 0) {
       m.depths = camera.depth_range(m.box);
-      if (perspective) m.rays = ray_rect(camera, {m.box.lo - grow, m.box.hi + grow}, m.rect);
+      if (perspective) m.rays = ray_rect(camera, corners, grow, m.rect);
       out.push_back(m);
       return;
     }

@@ -50,10 +50,12 @@ class ContributionMask {
   bool any(int x0, int y0, int x1, int y1) const;
   // Marked pixels.
   std::int64_t count() const;
-  // The pixels of `rect` whose centres lie within the screen extent of `grown` (with slack for
-  // rounding): with a perspective camera, those whose rays may meet the box. All of `rect` when
-  // part of the box is behind the eye.
-  static Rect ray_rect(const Camera& camera, const Box3f& grown, const Rect& rect);
+  // The pixels of `rect` whose centres lie within Camera::grown_extent of a box (its corners'
+  // extent `corners`) grown by `grow` per axis, with slack for rounding: with a perspective
+  // camera, those whose rays may meet the grown box. All of `rect` where grown_extent gives
+  // none.
+  static Rect ray_rect(const Camera& camera, const Camera::CornerExtent& corners,
+                       const glm::vec3& grow, const Rect& rect);
   // For a marked pixel, the depths [x, y] along its ray outside which no node that can contribute
   // lies; (-inf, inf) where the mask marks every pixel.
   glm::vec2 depths(int x, int y) const { return {near_[index(x, y)], far_[index(x, y)]}; }

@@ -344,8 +344,10 @@ TEST(ContributionMask, RaysOutsideTheRayRectMissTheGrownBox) {
             const Box3f cast_box = caster.node_box(level, {x, y, z});
             ASSERT_TRUE(cast_box.lo == box.lo && cast_box.hi == box.hi) << level;
             const Box3f grown{box.lo - grow, box.hi + grow};
-            const Rect rect = camera.bounding_rect(box);
-            const Rect rays = detail::ContributionMask::ray_rect(camera, grown, rect);
+            Camera::CornerExtent corners;
+            const Rect rect = camera.bounding_rect(box, &corners);
+            ASSERT_EQ(camera.bounding_rect(box), rect);
+            const Rect rays = detail::ContributionMask::ray_rect(camera, corners, grow, rect);
             EXPECT_EQ(intersect(rays, rect), rays);
             for (int py = rect.y0; py < rect.y1; ++py) {
               for (int px = rect.x0; px < rect.x1; ++px) {

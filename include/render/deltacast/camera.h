@@ -70,11 +70,26 @@ class Camera {
   // Those depths alone.
   glm::vec2 depth_range(const Box3f& box) const;
 
-  // The extent on screen of the box's corners as project() places them, [*lo, *hi] in continuous
-  // pixel coordinates; false when part of the box is not in front of a perspective eye. For a
-  // box in front, the ray through a continuous screen point outside that extent misses the box
-  // (its projection is the convex hull of the corners'), but for rounding.
-  bool screen_extent(const Box3f& box, glm::vec2* lo, glm::vec2* hi) const;
+  // A box's corners as bounding_rect projects them: their extent on screen [lo, hi] in continuous
+  // pixel coordinates, and with a perspective camera their least depth along the view and their
+  // greatest |offset| / depth along the screen's axes; seen is false when a corner is not in
+  // front of a perspective eye.
+  struct CornerExtent {
+    glm::vec2 lo{0.0f}, hi{0.0f};
+    float z_min = 0.0f;
+    glm::vec2 tan_max{0.0f};
+    bool seen = false;
+  };
+  // bounding_rect(box), and in *extent the corners' CornerExtent.
+  Rect bounding_rect(const Box3f& box, CornerExtent* extent) const;
+  // Perspective: a screen extent holding that of every box grown from the one `corners`
+  // describes by at most `grow` per axis, the corners' extent widened by a bound (in real
+  // arithmetic) on how far that growth moves a corner's projection. For such a box the ray
+  // through a continuous screen point outside it misses the box (the box's projection is the
+  // convex hull of its corners'), but for rounding. False when the corners are not seen, the
+  // grown box may reach the eye's plane, or the camera is orthographic.
+  bool grown_extent(const CornerExtent& corners, const glm::vec3& grow, glm::vec2* lo,
+                    glm::vec2* hi) const;
 
   // A point standing in for the eye when ordering blocks front to back: the eye itself, or for an
   // orthographic camera a point far behind the screen along the view direction.
@@ -86,10 +101,11 @@ class Camera {
   float half_h_ = 0.0f;  // tan(fovy/2) or ortho_height/2
   float half_w_ = 0.0f;
 
-  // The corners' screen extent in *lo, *hi and, orthographic, their extent along the view in
-  // *t_lo, *t_hi; false when a corner is not in front of a perspective eye (*lo, *hi then
-  // meaningless).
-  bool corners(const Box3f& box, glm::vec2* lo, glm::vec2* hi, float* t_lo, float* t_hi) const;
+  // The corners' CornerExtent and, orthographic, their extent along the view in *t_lo, *t_hi;
+  // returns c->seen (when false, the rest of *c is meaningless).
+  bool corners(const Box3f& box, CornerExtent* c, float* t_lo, float* t_hi) const;
+  // bounding_rect from the corners' extent.
+  Rect rect_of(const CornerExtent& c) const;
   // bounding_rect's depths, from the corners' extent along an orthographic view.
   glm::vec2 depths_of(const Box3f& box, float t_lo, float t_hi) const;
 
