@@ -74,6 +74,36 @@ DELTACAST_AVX2 void gather_pairs(const float* base, __m256i at, __m256* first, _
   *second = lanes_in_order(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1)));
 }
 
+// Four voxels (x - 1 .. x + 2) of a row for each of eight lanes, lane l's row starting at
+// p[l] + off: loaded lane by lane (128 bits each) and transposed, voxel x - 1 + i of every lane in
+// out[i].
+DELTACAST_AVX2 void rows4(const float* const* p, std::ptrdiff_t off, __m256* out) {
+  __m256 r[4];
+  for (int l = 0; l < 4; ++l)
+    r[l] = _mm256_set_m128(_mm_loadu_ps(p[l + 4] + off), _mm_loadu_ps(p[l] + off));
+  const __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
+  const __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
+  out[0] = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0));
+  out[1] = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2));
+  out[2] = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0));
+  out[3] = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2));
+}
+
+// Two voxels (x, x + 1) of a row for each of eight lanes, lane l's at p[l] + off: loaded lane by
+// lane (64 bits each), the x voxels in `first` and the x + 1 ones in `second`.
+DELTACAST_AVX2 void rows2(const float* const* p, std::ptrdiff_t off, __m256* first,
+                          __m256* second) {
+  const auto two = [&](int l, int n) {
+    return _mm_loadh_pi(
+        _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p[l] + off))),
+        reinterpret_cast<const __m64*>(p[n] + off));
+  };
+  const __m256 a = _mm256_set_m128(two(4, 5), two(0, 1));
+  const __m256 b = _mm256_set_m128(two(6, 7), two(2, 3));
+  *first = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));
+  *second = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1));
+}
+
 // The leading m lanes but those in `clear` whose step-table sample (entries e[b], e[b] + 1 of
 // StepTable::data(), weight f[b]) has some opacity, alpha interpolated as accumulate_leading does.
 DELTACAST_AVX2 unsigned seen_lanes(const float* entries, const std::int32_t* e, const float* f,
@@ -121,10 +151,42 @@ void dvr_light8(const Headlight8& h, __m256i nx, __m256i ny, __m256i nz, __m256 
   // no lane's x neighbours are clamped (cell - 1 >= 0, cell + 2 < dims), they are adjacent and go
   // in pairs: half the elements to gather.
   __m256 at[4][4][4];
+  const auto outside = [](__m256i n, int last) {
+    return _mm256_or_si256(_mm256_cmpgt_epi32(_mm256_set1_epi32(1), n),
+                           _mm256_cmpgt_epi32(n, _mm256_set1_epi32(last - 2)));
+  };
+  const bool unclamped = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_or_si256(
+                             _mm256_or_si256(outside(nx, dims.x - 1), outside(ny, dims.y - 1)),
+                             outside(nz, dims.z - 1)))) == 0;
+  if (unclamped) {
+    // No lane clamped on any axis: each lane's rows are its own voxels' neighbours in the block,
+    // loaded lane by lane from its corner (x, y, z) at p[l].
+    const std::ptrdiff_t sy = v.size.x, sz = static_cast<std::ptrdiff_t>(v.size.x) * v.size.y;
+    alignas(32) std::int32_t corner[8];
+    _mm256_store_si256(
+        reinterpret_cast<__m256i*>(corner),
+        _mm256_add_epi32(
+            xs[1], _mm256_mullo_epi32(_mm256_add_epi32(ys[1], _mm256_mullo_epi32(zs[1], size_y)),
+                                      size_x)));
+    const float* p[8];
+    for (int l = 0; l < 8; ++l) p[l] = v.base + corner[l];
+    for (int k = 0; k < 4; ++k) {
+      for (int j = 0; j < 4; ++j) {
+        const bool mid_j = j == 1 || j == 2, mid_k = k == 1 || k == 2;
+        if (!mid_j && !mid_k) continue;  // an edge row
+        const std::ptrdiff_t off = (j - 1) * sy + (k - 1) * sz;
+        if (mid_j && mid_k) {
+          rows4(p, off - 1, at[k][j]);
+        } else {
+          rows2(p, off, &at[k][j][1], &at[k][j][2]);
+        }
+      }
+    }
+  }
   const bool unclamped_x = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_or_si256(
                                _mm256_cmpgt_epi32(_mm256_set1_epi32(1), nx),
                                _mm256_cmpgt_epi32(nx, _mm256_set1_epi32(dims.x - 3))))) == 0;
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 4 && !unclamped; ++k) {
     for (int j = 0; j < 4; ++j) {
       const bool inner = (j == 1 || j == 2) && (k == 1 || k == 2);
       if (!inner && !((j == 1 || j == 2) || (k == 1 || k == 2))) continue;  // an edge row
