@@ -108,13 +108,16 @@ DELTACAST_AVX2 void rows2(const float* const* p, std::ptrdiff_t off, __m256* fir
 // StepTable::data(), weight f[b]) has some opacity, alpha interpolated as accumulate_leading does.
 DELTACAST_AVX2 unsigned seen_lanes(const float* entries, const std::int32_t* e, const float* f,
                                    int m, unsigned clear) {
+  // All eight tested without a branch, a lane not asked about reading entry 0 (whatever its own
+  // entry), then masked.
+  const unsigned asked = ((1u << m) - 1u) & ~clear;
   unsigned lanes = 0;
-  for (unsigned todo = ((1u << m) - 1u) & ~clear; todo != 0; todo &= todo - 1u) {
-    const int b = __builtin_ctz(todo);
-    const float* p = entries + 4 * static_cast<std::ptrdiff_t>(e[b]);
-    if (p[3] + f[b] * (p[7] - p[3]) > 0.0f) lanes |= 1u << b;
+  for (int b = 0; b < 8; ++b) {
+    const std::ptrdiff_t i = ((asked >> b) & 1u) != 0 ? e[b] : 0;
+    const float* p = entries + 4 * i;
+    lanes |= static_cast<unsigned>(p[3] + f[b] * (p[7] - p[3]) > 0.0f) << b;
   }
-  return lanes;
+  return lanes & asked;
 }
 
 #undef DELTACAST_AVX2
@@ -385,15 +388,15 @@ DELTACAST_AVX2 int accumulate8(const Block8& b, Walk8* w, bool* done, RenderStat
   // The lanes to light: those accumulated whose sample has some opacity (alpha as
   // accumulate_leading interpolates it); often none, at the edges of what may contribute.
   const unsigned lanes = seen_lanes(b.entries, w->e, w->f, w->m, w->clear);
-  if (lanes != 0) {
-    const Headlight8 headlight{b.layout,    b.dims, b.half_inv_spacing,
-                               w->ray->dir, *b.iso, b.specular_floor};
-    dvr_light8(headlight, w->nx, w->ny, w->nz, w->fx, w->fy, w->fz, lanes, colour, specular);
+  // None: every sample adds exactly zero, lit or not.
+  if (lanes == 0) {
+    return accumulate_leading_unshaded(b.entries, w->e, w->f, w->m, w->clear, b.art, &w->acc, done);
   }
-  return accumulate_leading(
-      b.entries, w->e, w->f, w->m, w->clear, b.art, &w->acc, done, [&](int j, __m128 s) {
-        return lit_if_seen(s, stats, [&] { return LightTerms{colour[j], specular[j]}; });
-      });
+  const Headlight8 headlight{b.layout,    b.dims, b.half_inv_spacing,
+                             w->ray->dir, *b.iso, b.specular_floor};
+  dvr_light8(headlight, w->nx, w->ny, w->nz, w->fx, w->fy, w->fz, lanes, colour, specular);
+  return accumulate_leading_lit(b.entries, w->e, w->f, w->m, w->clear, lanes, colour, specular,
+                                b.art, &w->acc, done, stats);
 }
 
 Rgba colour_of(__m128 acc) {
