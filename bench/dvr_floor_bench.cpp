@@ -184,12 +184,9 @@ void BM_CasterLanes16(benchmark::State& state) {
 }
 BENCHMARK(BM_CasterLanes16);
 
-// The same, the rays cast two at a time (BlockCaster::cast_pair), as the renderer casts a row.
-void BM_CasterPairs16(benchmark::State& state) {
-  if (!detail::BlockCaster::widest_available()) {
-    state.SkipWithError("no AVX-512 F here");
-    return;
-  }
+// Rays cast two at a time (BlockCaster::cast_pair), as the renderer casts a row.
+void pairs(benchmark::State& state, const detail::BlockCaster& c,
+           const std::vector<float>* reference = nullptr) {
   const Floor& s = floor_scene();
   RenderStats stats;
   std::vector<float> rgba(4 * s.rays.size() + 4);
@@ -198,17 +195,26 @@ void BM_CasterPairs16(benchmark::State& state) {
   for (auto _ : state) {
     for (std::size_t i = 0; i + 1 < s.rays.size(); i += 2) {
       Rgba a, b;
-      s.widest->cast_pair(s.rays[i], all, s.rays[i + 1], all, stats, &a, &b);
+      c.cast_pair(s.rays[i], all, s.rays[i + 1], all, stats, &a, &b);
       std::memcpy(&rgba[4 * i], &a, sizeof a);
       std::memcpy(&rgba[4 * i + 4], &b, sizeof b);
     }
     if (s.rays.size() % 2 != 0) {
-      const Rgba v = s.widest->cast(s.rays.back(), stats);
+      const Rgba v = c.cast(s.rays.back(), stats);
       std::memcpy(&rgba[4 * (s.rays.size() - 1)], &v, sizeof v);
     }
     benchmark::DoNotOptimize(rgba.data());
   }
-  report(state, stats.samples, differing(rgba));
+  report(state, stats.samples, differing(rgba, reference));
+}
+
+// The sixteen-lane caster's rays in pairs.
+void BM_CasterPairs16(benchmark::State& state) {
+  if (!detail::BlockCaster::widest_available()) {
+    state.SkipWithError("no AVX-512 F here");
+    return;
+  }
+  pairs(state, *floor_scene().widest);
 }
 BENCHMARK(BM_CasterPairs16);
 
@@ -236,6 +242,16 @@ void BM_CasterShadedLanes8(benchmark::State& state) {
   caster(state, *floor_scene().shaded_wide, &floor_scene().shaded_rgba);
 }
 BENCHMARK(BM_CasterShadedLanes8);
+
+// The same, the rays in pairs (the eight-lane walks side by side).
+void BM_CasterShadedPairs8(benchmark::State& state) {
+  if (!detail::BlockCaster::wide_available()) {
+    state.SkipWithError("no AVX2 here");
+    return;
+  }
+  pairs(state, *floor_scene().shaded_wide, &floor_scene().shaded_rgba);
+}
+BENCHMARK(BM_CasterShadedPairs8);
 
 void BM_CasterShadedLanes4(benchmark::State& state) {
   caster(state, *floor_scene().shaded_narrow, &floor_scene().shaded_rgba);

@@ -409,6 +409,7 @@ TEST(WideLanes, EightAndFourLanesGiveBitIdenticalRays) {
             ASSERT_EQ(std::memcmp(&wide, &narrow, sizeof(Rgba)), 0)
                 << view.name << ", " << c.name << ", block " << b << ", pixel " << x << "," << y;
             ASSERT_EQ(wide_stats.samples, narrow_stats.samples);
+            ASSERT_EQ(wide_stats.shadings, narrow_stats.shadings);
             rays += wide_stats.rays;
             if (!detail::BlockCaster::widest_available()) continue;
             caster.use_wide_lanes(true);
@@ -474,6 +475,7 @@ TEST(WideLanes, RaysCastInPairsGiveTheirOwnBits) {
                   << view.name << ", " << c.name << ", block " << b << ", pixel " << px << ","
                   << py;
               ASSERT_EQ(alone.samples, paired.samples);
+              ASSERT_EQ(alone.shadings, paired.shadings);
               ASSERT_EQ(alone.rays, paired.rays);
               rays += paired.rays;
             }
