@@ -286,6 +286,10 @@ struct Walk8 {
   alignas(32) float f[8];
   alignas(32) std::int32_t e[8];
   alignas(32) std::int32_t fl[8];
+  // Shaded: the lanes lit (light_batch8) and their terms.
+  unsigned lit;
+  alignas(32) float colour[8];
+  alignas(32) float specular[8];
 };
 
 namespace {
@@ -377,26 +381,71 @@ DELTACAST_AVX2 void batch8(const Block8& b, Walk8* w) {
   _mm256_store_si256(reinterpret_cast<__m256i*>(w->e), xi);
 }
 
-// The accumulation of w's batch, each sample lit first when shading (dvr_light8, the lanes with
-// some opacity): the samples taken; *done set at the termination.
+// Shaded: w's batch lit, the lanes accumulated whose sample has some opacity (alpha as
+// accumulate_leading interpolates it) in w->lit, their terms by dvr_light8 (none lit: often, at the
+// edges of what may contribute).
+DELTACAST_AVX2 void light_batch8(const Block8& b, Walk8* w) {
+  w->lit = seen_lanes(b.entries, w->e, w->f, w->m, w->clear);
+  if (w->lit == 0) return;
+  const Headlight8 headlight{b.layout,    b.dims, b.half_inv_spacing,
+                             w->ray->dir, *b.iso, b.specular_floor};
+  dvr_light8(headlight, w->nx, w->ny, w->nz, w->fx, w->fy, w->fz, w->lit, w->colour, w->specular);
+}
+
+// The accumulation of w's batch once lit (light_batch8).
+DELTACAST_AVX2 int accumulate_lit8(const Block8& b, Walk8* w, bool* done, RenderStats& stats) {
+  // None lit: every sample adds exactly zero.
+  if (w->lit == 0) {
+    return accumulate_leading_unshaded(b.entries, w->e, w->f, w->m, w->clear, b.art, &w->acc, done);
+  }
+  return accumulate_leading_lit(b.entries, w->e, w->f, w->m, w->clear, w->lit, w->colour,
+                                w->specular, b.art, &w->acc, done, stats);
+}
+
+// The accumulation of w's batch, each sample lit first when shading: the samples taken; *done set
+// at the termination.
 DELTACAST_AVX2 int accumulate8(const Block8& b, Walk8* w, bool* done, RenderStats& stats) {
   if (w->m == 0) return 0;
   if (!b.shade) {
     return accumulate_leading_unshaded(b.entries, w->e, w->f, w->m, w->clear, b.art, &w->acc, done);
   }
-  alignas(32) float colour[8], specular[8];
-  // The lanes to light: those accumulated whose sample has some opacity (alpha as
-  // accumulate_leading interpolates it); often none, at the edges of what may contribute.
-  const unsigned lanes = seen_lanes(b.entries, w->e, w->f, w->m, w->clear);
-  // None: every sample adds exactly zero, lit or not.
-  if (lanes == 0) {
-    return accumulate_leading_unshaded(b.entries, w->e, w->f, w->m, w->clear, b.art, &w->acc, done);
+  light_batch8(b, w);
+  return accumulate_lit8(b, w, done, stats);
+}
+
+// Two rays' batches accumulated (accumulate8 of each): shaded with both lit, the samples of one
+// beside the other's so that the two in-order chains overlap, each with the same operations in
+// the same order as alone (accumulate_leading_lit's). The samples taken of each in taken[i].
+DELTACAST_AVX2 void accumulate8_two(const Block8& b, Walk8* w, bool* done, int* taken,
+                                    RenderStats& stats) {
+  if (!b.shade || w[0].m == 0 || w[1].m == 0) {
+    for (int i = 0; i < 2; ++i) taken[i] = accumulate8(b, &w[i], &done[i], stats);
+    return;
   }
-  const Headlight8 headlight{b.layout,    b.dims, b.half_inv_spacing,
-                             w->ray->dir, *b.iso, b.specular_floor};
-  dvr_light8(headlight, w->nx, w->ny, w->nz, w->fx, w->fy, w->fz, lanes, colour, specular);
-  return accumulate_leading_lit(b.entries, w->e, w->f, w->m, w->clear, lanes, colour, specular,
-                                b.art, &w->acc, done, stats);
+  light_batch8(b, &w[0]);
+  light_batch8(b, &w[1]);
+  if (w[0].lit == 0 || w[1].lit == 0) {
+    for (int i = 0; i < 2; ++i) taken[i] = accumulate_lit8(b, &w[i], &done[i], stats);
+    return;
+  }
+  const auto lit = [&](const Walk8& v, int i) {
+    return lit_table_sample(b.entries, v.e, v.f, v.colour, v.specular, i);
+  };
+  __m128 a0 = w[0].acc, a1 = w[1].acc;
+  // The smaller count without std::min (no standard-library template in this object).
+  const int both = w[0].m < w[1].m ? w[0].m : w[1].m;
+  for (int i = 0; i < both; ++i) {
+    a0 = over_lanes(a0, lit(w[0], i));
+    a1 = over_lanes(a1, lit(w[1], i));
+  }
+  for (int i = both; i < w[0].m; ++i) a0 = over_lanes(a0, lit(w[0], i));
+  for (int i = both; i < w[1].m; ++i) a1 = over_lanes(a1, lit(w[1], i));
+  const __m128 a[2] = {a0, a1};
+  for (int i = 0; i < 2; ++i) {
+    Walk8& v = w[i];
+    taken[i] = settle_lit(b.entries, v.e, v.f, v.m, v.clear, v.lit, v.colour, v.specular, b.art,
+                          a[i], &v.acc, &done[i], stats);
+  }
 }
 
 Rgba colour_of(__m128 acc) {
@@ -496,10 +545,10 @@ void BlockCaster::cast_dvr_lanes8_pair(const RaySetup& ra, std::int64_t a_lo, st
     batch8(b, &w[0]);
     batch8(b, &w[1]);
     bool done[2] = {false, false};
-    const int j0 = accumulate8(b, &w[0], &done[0], stats);
-    const int j1 = accumulate8(b, &w[1], &done[1], stats);
-    live[0] = step8(&w[0], j0, done[0]);
-    live[1] = step8(&w[1], j1, done[1]);
+    int taken[2];
+    accumulate8_two(b, w, done, taken, stats);
+    live[0] = step8(&w[0], taken[0], done[0]);
+    live[1] = step8(&w[1], taken[1], done[1]);
   }
   for (int i = 0; i < 2; ++i) {
     while (live[i]) {

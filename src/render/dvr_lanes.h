@@ -100,23 +100,18 @@ inline int accumulate_leading_unshaded(const float* entries, const std::int32_t*
                             [](int, __m128 s) { return s; });
 }
 
-// accumulate_leading shaded, with the same result and count bit for bit, without its per-sample
-// branches: `lit` marks the leading samples with some opacity (those outside `clear` whose alpha
-// is above zero), colour[b] and specular[b] the terms of sample b (finite in every lane). Every
-// one of the leading m samples is lit and accumulated: a sample of zero opacity is all zero
-// (premultiplied, the table's colours non-negative, so +0), lit it stays +0 (+0 * colour +
-// 0 * specular, at most 0), and acc + (1 - acc.a) * 0 is acc. As in
-// accumulate_leading_unshaded, one termination test for the batch, and the batch again sample by
-// sample when its last sample reaches `art`. The lit samples taken are added to stats.shadings.
-inline int accumulate_leading_lit(const float* entries, const std::int32_t* e, const float* f,
-                                  int m, unsigned clear, unsigned lit, const float* colour,
-                                  const float* specular, float art, __m128* acc, bool* done,
-                                  RenderStats& stats) {
-  __m128 a = *acc;
-  for (int b = 0; b < m; ++b) {
-    a = over_lanes(a, lit_sample(table_sample(entries, e[b], f[b]),
-                                 detail::LightTerms{colour[b], specular[b]}));
-  }
+// Sample b of a batch lit by its terms: table_sample, then lit_sample.
+inline __m128 lit_table_sample(const float* entries, const std::int32_t* e, const float* f,
+                               const float* colour, const float* specular, int b) {
+  return lit_sample(table_sample(entries, e[b], f[b]), detail::LightTerms{colour[b], specular[b]});
+}
+
+// The end of accumulate_leading_lit once `a` holds *acc with all m lit samples added: the batch
+// taken whole while `a` stays below `art`, its lit samples counted at once; otherwise the batch
+// again sample by sample up to the termination, each lit sample counted as it is taken.
+inline int settle_lit(const float* entries, const std::int32_t* e, const float* f, int m,
+                      unsigned clear, unsigned lit, const float* colour, const float* specular,
+                      float art, __m128 a, __m128* acc, bool* done, RenderStats& stats) {
   if (alpha_of(a) < art) {
     *acc = a;
     stats.shadings += static_cast<std::uint64_t>(__builtin_popcount(lit));
@@ -125,6 +120,23 @@ inline int accumulate_leading_lit(const float* entries, const std::int32_t* e, c
   return accumulate_leading(entries, e, f, m, clear, art, acc, done, [&](int b, __m128 s) {
     return lit_if_seen(s, stats, [&] { return detail::LightTerms{colour[b], specular[b]}; });
   });
+}
+
+// accumulate_leading shaded, with the same result and count bit for bit, without its per-sample
+// branches: `lit` marks the leading samples with some opacity (those outside `clear` whose alpha
+// is above zero), colour[b] and specular[b] the terms of sample b (finite in every lane). Every
+// one of the leading m samples is lit and accumulated: a sample of zero opacity is all zero
+// (premultiplied, the table's colours non-negative, so +0), lit it stays +0 (+0 * colour +
+// 0 * specular, at most 0), and acc + (1 - acc.a) * 0 is acc. As in
+// accumulate_leading_unshaded, one termination test for the batch (settle_lit).
+inline int accumulate_leading_lit(const float* entries, const std::int32_t* e, const float* f,
+                                  int m, unsigned clear, unsigned lit, const float* colour,
+                                  const float* specular, float art, __m128* acc, bool* done,
+                                  RenderStats& stats) {
+  __m128 a = *acc;
+  for (int b = 0; b < m; ++b)
+    a = over_lanes(a, lit_table_sample(entries, e, f, colour, specular, b));
+  return settle_lit(entries, e, f, m, clear, lit, colour, specular, art, a, acc, done, stats);
 }
 
 }  // namespace
