@@ -209,16 +209,23 @@ void dvr_light8(const Headlight8& h, __m256i nx, __m256i ny, __m256i nz, __m256 
       }
     }
   }
-  __m256 dx[8], dy[8], dz[8];
+  // One axis at a time: its eight corners' differences, interpolated.
+  __m256 dv[8];
   for (int n = 0; n < 8; ++n) {
     const int a = 1 + (n & 1), b = 1 + ((n >> 1) & 1), d = 1 + (n >> 2);
-    dx[n] = _mm256_sub_ps(at[d][b][a + 1], at[d][b][a - 1]);
-    dy[n] = _mm256_sub_ps(at[d][b + 1][a], at[d][b - 1][a]);
-    dz[n] = _mm256_sub_ps(at[d + 1][b][a], at[d - 1][b][a]);
+    dv[n] = _mm256_sub_ps(at[d][b][a + 1], at[d][b][a - 1]);
   }
-  const __m256 gx = _mm256_mul_ps(trilinear8(dx, fx, fy, fz), _mm256_set1_ps(h.half_inv_spacing.x));
-  const __m256 gy = _mm256_mul_ps(trilinear8(dy, fx, fy, fz), _mm256_set1_ps(h.half_inv_spacing.y));
-  const __m256 gz = _mm256_mul_ps(trilinear8(dz, fx, fy, fz), _mm256_set1_ps(h.half_inv_spacing.z));
+  const __m256 gx = _mm256_mul_ps(trilinear8(dv, fx, fy, fz), _mm256_set1_ps(h.half_inv_spacing.x));
+  for (int n = 0; n < 8; ++n) {
+    const int a = 1 + (n & 1), b = 1 + ((n >> 1) & 1), d = 1 + (n >> 2);
+    dv[n] = _mm256_sub_ps(at[d][b + 1][a], at[d][b - 1][a]);
+  }
+  const __m256 gy = _mm256_mul_ps(trilinear8(dv, fx, fy, fz), _mm256_set1_ps(h.half_inv_spacing.y));
+  for (int n = 0; n < 8; ++n) {
+    const int a = 1 + (n & 1), b = 1 + ((n >> 1) & 1), d = 1 + (n >> 2);
+    dv[n] = _mm256_sub_ps(at[d + 1][b][a], at[d - 1][b][a]);
+  }
+  const __m256 gz = _mm256_mul_ps(trilinear8(dv, fx, fy, fz), _mm256_set1_ps(h.half_inv_spacing.z));
   const __m256 len2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(gx, gx), _mm256_mul_ps(gy, gy)),
                                     _mm256_mul_ps(gz, gz));
   const __m256 along = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(gx, _mm256_set1_ps(h.dir.x)),
