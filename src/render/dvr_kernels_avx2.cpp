@@ -104,6 +104,73 @@ DELTACAST_AVX2 void rows2(const float* const* p, std::ptrdiff_t off, __m256* fir
   *second = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1));
 }
 
+// The neighbourhood's rows (the 4 x 4 x 4 voxels around each lane's cell less their edges and
+// corners, at[k][j][i] the voxel (x - 1 + i, y - 1 + j, z - 1 + k)) where no lane is clamped on
+// any axis: each lane's rows are its own voxels' neighbours in the block, loaded lane by lane from
+// its corner (x, y, z).
+DELTACAST_AVX2 void load_neighbourhood8(const CellSampler::Layout& v, __m256i nx, __m256i ny,
+                                        __m256i nz, __m256 (*at)[4][4]) {
+  const std::ptrdiff_t sy = v.size.x, sz = static_cast<std::ptrdiff_t>(v.size.x) * v.size.y;
+  const __m256i local = _mm256_add_epi32(
+      _mm256_sub_epi32(nx, _mm256_set1_epi32(v.lo.x)),
+      _mm256_mullo_epi32(
+          _mm256_add_epi32(_mm256_sub_epi32(ny, _mm256_set1_epi32(v.lo.y)),
+                           _mm256_mullo_epi32(_mm256_sub_epi32(nz, _mm256_set1_epi32(v.lo.z)),
+                                              _mm256_set1_epi32(v.size.y))),
+          _mm256_set1_epi32(v.size.x)));
+  alignas(32) std::int32_t corner[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(corner), local);
+  const float* p[8];
+  for (int l = 0; l < 8; ++l) p[l] = v.base + corner[l];
+  for (int k = 0; k < 4; ++k) {
+    for (int j = 0; j < 4; ++j) {
+      const bool mid_j = j == 1 || j == 2, mid_k = k == 1 || k == 2;
+      if (!mid_j && !mid_k) continue;  // an edge row
+      const std::ptrdiff_t off = (j - 1) * sy + (k - 1) * sz;
+      if (mid_j && mid_k) {
+        rows4(p, off - 1, at[k][j]);
+      } else {
+        rows2(p, off, &at[k][j][1], &at[k][j][2]);
+      }
+    }
+  }
+}
+
+// The same rows, each lane's neighbours clamped to the volume (CellSampler::central_differences),
+// gathered; where no lane's x neighbours are clamped (cell - 1 >= 0, cell + 2 < dims) they are
+// adjacent and go in pairs: half the elements to gather.
+DELTACAST_AVX2 void gather_neighbourhood8(const CellSampler::Layout& v, const glm::ivec3& dims,
+                                          __m256i nx, __m256i ny, __m256i nz, __m256 (*at)[4][4]) {
+  __m256i xs[4], ys[4], zs[4];  // index 1 is the cell's own corner, 2 the one above it
+  clamped_around(nx, v.lo.x, dims.x - 1, xs);
+  clamped_around(ny, v.lo.y, dims.y - 1, ys);
+  clamped_around(nz, v.lo.z, dims.z - 1, zs);
+  const __m256i size_x = _mm256_set1_epi32(v.size.x), size_y = _mm256_set1_epi32(v.size.y);
+  const bool unclamped_x = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_or_si256(
+                               _mm256_cmpgt_epi32(_mm256_set1_epi32(1), nx),
+                               _mm256_cmpgt_epi32(nx, _mm256_set1_epi32(dims.x - 3))))) == 0;
+  for (int k = 0; k < 4; ++k) {
+    for (int j = 0; j < 4; ++j) {
+      const bool inner = (j == 1 || j == 2) && (k == 1 || k == 2);
+      if (!inner && !((j == 1 || j == 2) || (k == 1 || k == 2))) continue;  // an edge row
+      if (unclamped_x) {
+        const __m256i row =
+            _mm256_mullo_epi32(_mm256_add_epi32(ys[j], _mm256_mullo_epi32(zs[k], size_y)), size_x);
+        if (inner) {
+          gather_pairs(v.base, _mm256_add_epi32(xs[0], row), &at[k][j][0], &at[k][j][1]);
+          gather_pairs(v.base, _mm256_add_epi32(xs[2], row), &at[k][j][2], &at[k][j][3]);
+        } else {
+          gather_pairs(v.base, _mm256_add_epi32(xs[1], row), &at[k][j][1], &at[k][j][2]);
+        }
+        continue;
+      }
+      for (int i = inner ? 0 : 1; i < (inner ? 4 : 3); ++i) {
+        at[k][j][i] = gather_voxels(v.base, xs[i], ys[j], zs[k], size_x, size_y);
+      }
+    }
+  }
+}
+
 // The leading m lanes but those in `clear` whose step-table sample (entries e[b], e[b] + 1 of
 // StepTable::data(), weight f[b]) has some opacity, alpha interpolated as accumulate_leading does.
 DELTACAST_AVX2 unsigned seen_lanes(const float* entries, const std::int32_t* e, const float* f,
@@ -134,8 +201,9 @@ struct Headlight8 {
 };
 
 // Per lane: the cell's neighbours from cell - 1 to cell + 2 clamped to the volume, as
-// CellSampler::central_differences takes them, their 32 voxels gathered; the corners' differences,
-// interpolated x, then y, then z; then dvr_light_terms' operations.
+// CellSampler::central_differences takes them, their 32 voxels loaded lane by lane
+// (load_neighbourhood8) or gathered (gather_neighbourhood8); the corners' differences,
+// interpolated x, then y, then z, an axis at a time; then dvr_light_terms' operations.
 //
 // Shaded dvr: dvr_light for eight samples at once, lane j of the cells and fractions (as
 // CellSampler::locate4 gives them, axis by axis) giving colour[j] and specular[j]; the same
@@ -145,69 +213,18 @@ void dvr_light8(const Headlight8& h, __m256i nx, __m256i ny, __m256i nz, __m256 
                 __m256 fz, unsigned lanes, float* colour, float* specular) {
   const CellSampler::Layout& v = h.v;
   const glm::ivec3 dims = h.dims;
-  __m256i xs[4], ys[4], zs[4];  // index 1 is the cell's own corner, 2 the one above it
-  clamped_around(nx, v.lo.x, dims.x - 1, xs);
-  clamped_around(ny, v.lo.y, dims.y - 1, ys);
-  clamped_around(nz, v.lo.z, dims.z - 1, zs);
-  const __m256i size_x = _mm256_set1_epi32(v.size.x), size_y = _mm256_set1_epi32(v.size.y);
-  // The 4 x 4 x 4 neighbourhood less its edges and corners: what the differences read. Where
-  // no lane's x neighbours are clamped (cell - 1 >= 0, cell + 2 < dims), they are adjacent and go
-  // in pairs: half the elements to gather.
+  // The 4 x 4 x 4 neighbourhood less its edges and corners: what the differences read.
   __m256 at[4][4][4];
   const auto outside = [](__m256i n, int last) {
     return _mm256_or_si256(_mm256_cmpgt_epi32(_mm256_set1_epi32(1), n),
                            _mm256_cmpgt_epi32(n, _mm256_set1_epi32(last - 2)));
   };
-  const bool unclamped = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_or_si256(
-                             _mm256_or_si256(outside(nx, dims.x - 1), outside(ny, dims.y - 1)),
-                             outside(nz, dims.z - 1)))) == 0;
-  if (unclamped) {
-    // No lane clamped on any axis: each lane's rows are its own voxels' neighbours in the block,
-    // loaded lane by lane from its corner (x, y, z) at p[l].
-    const std::ptrdiff_t sy = v.size.x, sz = static_cast<std::ptrdiff_t>(v.size.x) * v.size.y;
-    alignas(32) std::int32_t corner[8];
-    _mm256_store_si256(
-        reinterpret_cast<__m256i*>(corner),
-        _mm256_add_epi32(
-            xs[1], _mm256_mullo_epi32(_mm256_add_epi32(ys[1], _mm256_mullo_epi32(zs[1], size_y)),
-                                      size_x)));
-    const float* p[8];
-    for (int l = 0; l < 8; ++l) p[l] = v.base + corner[l];
-    for (int k = 0; k < 4; ++k) {
-      for (int j = 0; j < 4; ++j) {
-        const bool mid_j = j == 1 || j == 2, mid_k = k == 1 || k == 2;
-        if (!mid_j && !mid_k) continue;  // an edge row
-        const std::ptrdiff_t off = (j - 1) * sy + (k - 1) * sz;
-        if (mid_j && mid_k) {
-          rows4(p, off - 1, at[k][j]);
-        } else {
-          rows2(p, off, &at[k][j][1], &at[k][j][2]);
-        }
-      }
-    }
-  }
-  const bool unclamped_x = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_or_si256(
-                               _mm256_cmpgt_epi32(_mm256_set1_epi32(1), nx),
-                               _mm256_cmpgt_epi32(nx, _mm256_set1_epi32(dims.x - 3))))) == 0;
-  for (int k = 0; k < 4 && !unclamped; ++k) {
-    for (int j = 0; j < 4; ++j) {
-      const bool inner = (j == 1 || j == 2) && (k == 1 || k == 2);
-      if (!inner && !((j == 1 || j == 2) || (k == 1 || k == 2))) continue;  // an edge row
-      if (unclamped_x) {
-        const __m256i row =
-            _mm256_mullo_epi32(_mm256_add_epi32(ys[j], _mm256_mullo_epi32(zs[k], size_y)), size_x);
-        if (inner) {
-          gather_pairs(v.base, _mm256_add_epi32(xs[0], row), &at[k][j][0], &at[k][j][1]);
-          gather_pairs(v.base, _mm256_add_epi32(xs[2], row), &at[k][j][2], &at[k][j][3]);
-        } else {
-          gather_pairs(v.base, _mm256_add_epi32(xs[1], row), &at[k][j][1], &at[k][j][2]);
-        }
-        continue;
-      }
-      for (int i = inner ? 0 : 1; i < (inner ? 4 : 3); ++i) {
-        at[k][j][i] = gather_voxels(v.base, xs[i], ys[j], zs[k], size_x, size_y);
-      }
-    }
+  if (_mm256_movemask_ps(_mm256_castsi256_ps(
+          _mm256_or_si256(_mm256_or_si256(outside(nx, dims.x - 1), outside(ny, dims.y - 1)),
+                          outside(nz, dims.z - 1)))) == 0) {
+    load_neighbourhood8(v, nx, ny, nz, at);
+  } else {
+    gather_neighbourhood8(v, dims, nx, ny, nz, at);
   }
   // One axis at a time: its eight corners' differences, interpolated.
   __m256 dv[8];
