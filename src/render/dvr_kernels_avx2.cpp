@@ -262,10 +262,15 @@ void dvr_light8(const Headlight8& h, __m256i nx, __m256i ny, __m256i nz, __m256 
   _mm256_store_ps(colour, _mm256_blendv_ps(_mm256_set1_ps(w.ambient + w.diffuse), lit, directed));
   alignas(32) float d[8];
   _mm256_store_ps(d, facing);
-  const unsigned shown = lanes & static_cast<unsigned>(_mm256_movemask_ps(directed));
-  for (int j = 0; j < 8; ++j) {
-    const bool shine = ((shown >> j) & 1u) != 0 && !(d[j] < h.specular_floor);
-    specular[j] = shine ? w.specular * std::pow(d[j], w.shininess) : 0.0f;
+  // The highlight where directed, asked for and not below the floor (!(d < floor): not-less-than,
+  // unordered true); zero elsewhere. One loop over those lanes, no test per lane.
+  const __m256 above = _mm256_cmp_ps(facing, _mm256_set1_ps(h.specular_floor), _CMP_NLT_UQ);
+  const unsigned shine =
+      lanes & static_cast<unsigned>(_mm256_movemask_ps(_mm256_and_ps(directed, above)));
+  _mm256_store_ps(specular, _mm256_setzero_ps());
+  for (unsigned todo = shine; todo != 0; todo &= todo - 1u) {
+    const int j = __builtin_ctz(todo);
+    specular[j] = w.specular * std::pow(d[j], w.shininess);
   }
 }
 
