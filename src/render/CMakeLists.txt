@@ -11,6 +11,7 @@ deltacast_add_library(render INSTALL
     contribution_mask.cpp
     dvr_kernels.cpp
     dvr_kernels_avx2.cpp
+    dvr_light_avx2.cpp
     dvr_kernels_avx512.cpp
     iso_kernels.cpp
     min_max_octree.cpp
@@ -30,7 +31,8 @@ deltacast_add_library(render INSTALL
 # emits them out of line and fails that test.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND
    CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(dvr_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+  set_source_files_properties(dvr_kernels_avx2.cpp dvr_light_avx2.cpp PROPERTIES COMPILE_OPTIONS
+                              "-mavx2;-mno-fma")
   # The sixteen-lane unshaded kernel likewise, for AVX-512 F (with its AVX2), under the same
   # rules and its own object test (render_avx512_object). AVX-512 F includes FMA (clang turns
   # AVX-512 F off with -mno-fma): the build's -ffp-contract=off (cmake/DeltacastFlags.cmake) is

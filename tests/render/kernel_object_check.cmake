@@ -3,7 +3,8 @@
 # of another object's: a weak (inline or template) function it emits out of line would be encoded
 # for that instruction set, and a binary linking that copy would fault on processors without it
 # wherever the function is called. Passes when the object's external code symbols are COUNT
-# BlockCaster members matching SYMBOLS (a regular expression) and it has no weak code symbols.
+# functions matching SYMBOLS (a regular expression ending at the name, such as
+# "BlockCaster::(block8|step8)") and it has no weak code symbols.
 #   cmake -DNM=<nm> -DOBJECTS=<the library's objects, ;-separated> -DSOURCE=<file name stem>
 #         -DSYMBOLS=<the members it defines> -DCOUNT=<how many> -P kernel_object_check.cmake
 set(object "")
@@ -26,7 +27,7 @@ foreach(line IN LISTS lines)
   if(line MATCHES " W ")
     message(FATAL_ERROR "weak code in ${object}: ${line}")
   elseif(line MATCHES " T ")
-    if(NOT line MATCHES "BlockCaster::(${SYMBOLS})\\(")
+    if(NOT line MATCHES "${SYMBOLS}\\(")
       message(FATAL_ERROR "${object} defines more than ${SYMBOLS}: ${line}")
     endif()
     math(EXPR exported "${exported} + 1")
