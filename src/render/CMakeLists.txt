@@ -18,6 +18,7 @@ deltacast_add_library(render INSTALL
     octree_skip.cpp
     sample_range.cpp
     transfer_function.cpp
+    workers.cpp
   PUBLIC deltacast::volume glm::glm
   PRIVATE Threads::Threads)
 

@@ -181,23 +181,24 @@ int floor_div(int a, int b) {
   return a >= 0 ? a / b : -((-a + b - 1) / b);
 }
 
-// Runs work(i, stats) for i in [0, count) on `threads` workers, handing out one i at a time.
-void parallel_for(int count, int threads, const std::function<void(int, RenderStats&)>& work,
+// Runs work(i, stats) for i in [0, count) on `pool`'s threads, handing out one i at a time.
+void parallel_for(int count, WorkerPool* pool, const std::function<void(int, RenderStats&)>& work,
                   RenderStats& stats) {
   std::atomic<int> next{0};
   const auto run = [&](RenderStats& s) {
     for (int i = next++; i < count; i = next++) work(i, s);
   };
-  run_workers(std::min(threads, count), run, stats);
+  run_workers(pool, count, run, stats);
 }
 
 }  // namespace
 
-void cast_adaptive(const Camera& camera, const BlockCaster& caster, const RenderSettings& settings,
-                   Image& image, RenderStats& stats) {
+void cast_adaptive(const Camera& camera, const BlockCaster& caster, WorkerPool* pool, Image& image,
+                   RenderStats& stats) {
+  const RenderSettings& settings = caster.settings();
   const Rect rect = image.rect();
   const int s = settings.adaptive_lattice_px;
-  const ContributionMask mask(camera, caster, rect, 1, nullptr, /*box_queries=*/true);
+  const ContributionMask mask(camera, caster, rect, nullptr, nullptr, /*box_queries=*/true);
   // The squares meeting the rect, anchored at global multiples of s.
   const int sx0 = floor_div(rect.x0, s), sy0 = floor_div(rect.y0, s);
   const int nx = floor_div(rect.x1 - 1, s) - sx0 + 1, ny = floor_div(rect.y1 - 1, s) - sy0 + 1;
@@ -207,7 +208,7 @@ void cast_adaptive(const Camera& camera, const BlockCaster& caster, const Render
     return lattice[static_cast<std::size_t>(j * (nx + 1) + i)];
   };
   parallel_for(
-      ny + 1, settings.threads,
+      ny + 1, pool,
       [&](int j, RenderStats& st) {
         for (int i = 0; i <= nx; ++i) {
           point(i, j) = cast_point(camera, caster, mask, (sx0 + i) * s, (sy0 + j) * s, st);
@@ -216,7 +217,7 @@ void cast_adaptive(const Camera& camera, const BlockCaster& caster, const Render
       stats);
   // Then the squares, a row of squares at a time, each with its own sampler per worker.
   parallel_for(
-      ny, settings.threads,
+      ny, pool,
       [&](int j, RenderStats& st) {
         SquareSampler sampler(camera, caster, mask, settings.adaptive_tolerance, s);
         for (int i = 0; i < nx; ++i) {

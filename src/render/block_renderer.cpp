@@ -71,10 +71,10 @@ constexpr glm::vec2 kAllDepths(-std::numeric_limits<float>::infinity(),
                                std::numeric_limits<float>::infinity());
 
 void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
-               const detail::ContributionMask* mask, int threads, Image& image,
+               const detail::ContributionMask* mask, detail::WorkerPool* pool, Image& image,
                RenderStats& stats) {
   const Rect rect = image.rect();
-  const int workers = std::max(std::min(threads, rect.height()), 1);
+  const int workers = std::max(std::min(pool ? pool->threads() : 1, rect.height()), 1);
   struct alignas(64) Band {
     std::atomic<int> next{0};
     int end = 0;
@@ -118,12 +118,13 @@ void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
       }
     }
   };
-  detail::run_workers(workers, work, stats);
+  detail::run_workers(pool, workers, work, stats);
 }
 
-// One frame of `caster`'s block seen by `camera`.
+// One frame of `caster`'s block seen by `camera`, on `pool`'s threads (the calling one alone
+// without).
 Image render_image(const Camera& camera, const detail::BlockCaster& caster, const Box3i& owned,
-                   RenderStats* stats, const Rect* clip = nullptr) {
+                   detail::WorkerPool* pool, RenderStats* stats, const Rect* clip = nullptr) {
   const RenderSettings& settings = caster.settings();
   Rect rect = camera.bounding_rect(owned_world_box(caster.grid(), owned));
   if (clip) rect = intersect(rect, *clip);
@@ -132,12 +133,12 @@ Image render_image(const Camera& camera, const detail::BlockCaster& caster, cons
   RenderStats local;
   local.pixels = static_cast<std::uint64_t>(rect.area());
   if (settings.adaptive) {
-    detail::cast_adaptive(camera, caster, settings, image, local);
+    detail::cast_adaptive(camera, caster, pool, image, local);
   } else {
     // Empty screen space is skipped with the octree, exactly (contribution_mask.h).
     std::optional<detail::ContributionMask> mask;
-    if (settings.octree) mask.emplace(camera, caster, rect, settings.threads, &local);
-    cast_rows(camera, caster, mask ? &*mask : nullptr, settings.threads, image, local);
+    if (settings.octree) mask.emplace(camera, caster, rect, pool, &local);
+    cast_rows(camera, caster, mask ? &*mask : nullptr, pool, image, local);
   }
   if (stats) stats->add(local);
   return image;
@@ -150,6 +151,7 @@ BlockRenderer::BlockRenderer(const VoxelBlock& voxels, const MinMaxOctree& octre
     : owned_(owned) {
   check_settings(settings);
   caster_ = std::make_unique<detail::BlockCaster>(voxels, &octree, owned, settings);
+  if (settings.threads > 1) pool_ = std::make_unique<detail::WorkerPool>(settings.threads);
 }
 
 BlockRenderer::~BlockRenderer() = default;
@@ -157,11 +159,11 @@ BlockRenderer::BlockRenderer(BlockRenderer&&) noexcept = default;
 BlockRenderer& BlockRenderer::operator=(BlockRenderer&&) noexcept = default;
 
 Image BlockRenderer::render(const Camera& camera, RenderStats* stats) const {
-  return render_image(camera, *caster_, owned_, stats);
+  return render_image(camera, *caster_, owned_, pool_.get(), stats);
 }
 
 Image BlockRenderer::render(const Camera& camera, const Rect& clip, RenderStats* stats) const {
-  return render_image(camera, *caster_, owned_, stats, &clip);
+  return render_image(camera, *caster_, owned_, pool_.get(), stats, &clip);
 }
 
 Image render_block(const Camera& camera, const VoxelBlock& voxels, const MinMaxOctree& octree,
@@ -172,12 +174,16 @@ Image render_block(const Camera& camera, const VoxelBlock& voxels, const MinMaxO
 Image render_block(const Camera& camera, const VoxelBlock& voxels, const Box3i& owned,
                    const RenderSettings& settings, RenderStats* stats) {
   check_settings(settings);
+  std::optional<detail::WorkerPool> pool;
+  if (settings.threads > 1) pool.emplace(settings.threads);
+  detail::WorkerPool* const threads = pool ? &*pool : nullptr;
   if (settings.octree || settings.adaptive) {
     const MinMaxOctree octree(voxels);
     return render_image(camera, detail::BlockCaster(voxels, &octree, owned, settings), owned,
-                        stats);
+                        threads, stats);
   }
-  return render_image(camera, detail::BlockCaster(voxels, nullptr, owned, settings), owned, stats);
+  return render_image(camera, detail::BlockCaster(voxels, nullptr, owned, settings), owned, threads,
+                      stats);
 }
 
 }  // namespace deltacast

@@ -194,7 +194,7 @@ void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
 // turn; the caller's sort makes the order they are found in irrelevant.
 std::vector<ContributionMask::Mark> ContributionMask::collect_marks(const Camera& camera,
                                                                     const BlockCaster& caster,
-                                                                    int threads,
+                                                                    WorkerPool* pool, int threads,
                                                                     RenderStats& stats) const {
   const MinMaxOctree& octree = *caster.octree();
   const GridInfo& grid = caster.grid();
@@ -249,7 +249,7 @@ std::vector<ContributionMask::Mark> ContributionMask::collect_marks(const Camera
   std::vector<std::vector<Mark>> found(subtrees.size());
   std::atomic<std::size_t> next{0};
   detail::run_workers(
-      threads,
+      pool, threads,
       [&](RenderStats&) {
         for (std::size_t i = next++; i < subtrees.size(); i = next++) {
           visit(visit, subtrees[i].level, subtrees[i].index, found[i], nullptr);
@@ -276,9 +276,9 @@ std::vector<glm::ivec2> ContributionMask::column_spans(const std::vector<Mark>& 
   return spans;
 }
 
-void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, int threads,
-                            RenderStats& stats) {
-  std::vector<Mark> marks = collect_marks(camera, caster, threads, stats);
+void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, WorkerPool* pool,
+                            int threads, RenderStats& stats) {
+  std::vector<Mark> marks = collect_marks(camera, caster, pool, threads, stats);
   const bool perspective = !camera.spec().orthographic;
   // Written (set_up_rays) and read (mark_rays) only within the rows' columns: left uninitialised.
   std::unique_ptr<float[]> ray_data;
@@ -295,7 +295,7 @@ void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, int
   // lie in one band.
   std::atomic<int> next_band{0};
   detail::run_workers(
-      threads,
+      pool, threads,
       [&](RenderStats&) {
         const int band = next_band++;
         const auto edge = [&](int b) {
@@ -314,14 +314,14 @@ void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, int
 }
 
 ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& caster,
-                                   const Rect& rect, int threads, RenderStats* stats,
+                                   const Rect& rect, WorkerPool* pool, RenderStats* stats,
                                    bool box_queries)
     : rect_(rect),
       w_(rect.width()),
       near_(static_cast<std::size_t>(rect.area()), std::numeric_limits<float>::infinity()),
       far_(static_cast<std::size_t>(rect.area()), -std::numeric_limits<float>::infinity()) {
   const RenderSettings& settings = caster.settings();
-  threads = std::clamp(threads, 1, std::max(rect.height(), 1));
+  const int threads = std::clamp(pool ? pool->threads() : 1, 1, std::max(rect.height(), 1));
   RenderStats unused;
   RenderStats& worker_stats = stats ? *stats : unused;
   if (settings.mode == RenderMode::Iso && settings.step_vox > 1.0f) {
@@ -329,7 +329,7 @@ ContributionMask::ContributionMask(const Camera& camera, const BlockCaster& cast
     std::fill(far_.begin(), far_.end(), std::numeric_limits<float>::infinity());
     spans_.assign(static_cast<std::size_t>(rect.height()), glm::ivec2(rect.x0, rect.x1));
   } else {
-    mark(camera, caster, threads, worker_stats);
+    mark(camera, caster, pool, threads, worker_stats);
   }
   if (!box_queries) return;
   const int h = rect.height();

@@ -11,6 +11,7 @@
 #include "block_caster.h"
 #include "deltacast/camera.h"
 #include "deltacast/image.h"
+#include "workers.h"
 
 namespace deltacast::detail {
 
@@ -31,14 +32,15 @@ namespace deltacast::detail {
 // the samples before and after lie in skippable nodes only, so a ray may start and end there
 // (BlockCaster::cast, with two samples of margin) with the same result.
 //
-// With threads > 1 the nodes to mark are collected and the pixels marked by that many threads
+// With a pool of threads > 1 the nodes to mark are collected and the pixels marked by its threads
 // (the subtrees below the top levels taken in turn, then a band of rows each); every pixel's depths
 // are a min and a max over the same nodes, so the mask does not depend on the thread count. The
-// CPU time of the threads started for it goes to stats->worker_cpu_s.
+// CPU time the pool's threads spend on it goes to stats->worker_cpu_s.
 class ContributionMask {
  public:
   ContributionMask(const Camera& camera, const BlockCaster& caster, const Rect& rect,
-                   int threads = 1, RenderStats* stats = nullptr, bool box_queries = false);
+                   WorkerPool* pool = nullptr, RenderStats* stats = nullptr,
+                   bool box_queries = false);
 
   bool inside(int x, int y) const { return rect_.contains(x, y); }
   // Whether pixel (x, y) (global, inside the rect) may be non-empty.
@@ -78,13 +80,15 @@ class ContributionMask {
   };
 
   static std::vector<std::uint32_t> nearest_first(const std::vector<Mark>& marks);
-  std::vector<Mark> collect_marks(const Camera& camera, const BlockCaster& caster, int threads,
-                                  RenderStats& stats) const;
+  std::vector<Mark> collect_marks(const Camera& camera, const BlockCaster& caster, WorkerPool* pool,
+                                  int threads, RenderStats& stats) const;
   // Per row of the rect, the columns [x, y) that the marks' pixels to test cover (Mark::rays with
   // a perspective camera, else Mark::rect).
   std::vector<glm::ivec2> column_spans(const std::vector<Mark>& marks, bool perspective) const;
-  // Marks the pixels and depths of every node that may contribute, with `threads` threads.
-  void mark(const Camera& camera, const BlockCaster& caster, int threads, RenderStats& stats);
+  // Marks the pixels and depths of every node that may contribute, with `threads` of `pool`'s
+  // threads.
+  void mark(const Camera& camera, const BlockCaster& caster, WorkerPool* pool, int threads,
+            RenderStats& stats);
   // Rows [rows.x, rows.y) of the rect only.
   void mark_rect(const Mark& m, glm::ivec2 rows);
   void set_up_rays(const Camera& camera, glm::ivec2 rows, const std::vector<glm::ivec2>& spans,

@@ -2,11 +2,19 @@
 // images), adaptive image-space sampling is close and never loses a thin feature.
 #include <gtest/gtest.h>
 
+#include <pthread.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <set>
 #include <string>
+#include <thread>
 
 #include "deltacast/block_decomposition.h"
 #include "deltacast/gaussian_field.h"
@@ -214,19 +222,103 @@ TEST(BlockRenderer, ReusedAcrossFramesEqualsARendererPerFrame) {
   const VoxelBlock whole(grid, all, sample_field(default_gaussian_field(), grid, all));
   const MinMaxOctree octree(whole);
   for (RenderMode mode : {RenderMode::Iso, RenderMode::Dvr}) {
-    RenderSettings s;
-    s.mode = mode;
-    const BlockRenderer renderer(whole, octree, all, s);
-    for (const View& view : views(grid, 41, 37)) {
-      const Camera camera(view.spec);
-      RenderStats reused_stats, fresh_stats;
-      const Image reused = renderer.render(camera, &reused_stats);
-      const Image fresh = render_block(camera, whole, octree, all, s, &fresh_stats);
-      EXPECT_TRUE(bit_identical(reused, fresh)) << view.name;
-      EXPECT_EQ(reused_stats.samples, fresh_stats.samples) << view.name;
-      EXPECT_EQ(reused_stats.rays_cast, fresh_stats.rays_cast) << view.name;
+    for (int threads : {1, 3}) {
+      RenderSettings s;
+      s.mode = mode;
+      s.threads = threads;
+      // Its threads serve every frame (views and then clipped tiles).
+      const BlockRenderer renderer(whole, octree, all, s);
+      RenderSettings one = s;
+      one.threads = 1;
+      for (const View& view : views(grid, 41, 37)) {
+        const Camera camera(view.spec);
+        RenderStats reused_stats, fresh_stats;
+        const Image reused = renderer.render(camera, &reused_stats);
+        const Image fresh = render_block(camera, whole, octree, all, one, &fresh_stats);
+        EXPECT_TRUE(bit_identical(reused, fresh)) << view.name << ", " << threads << " threads";
+        EXPECT_EQ(reused_stats.samples, fresh_stats.samples) << view.name;
+        EXPECT_EQ(reused_stats.rays_cast, fresh_stats.rays_cast) << view.name;
+        // Only threads beside the calling one have CPU time counted here.
+        EXPECT_EQ(fresh_stats.worker_cpu_s, 0.0) << view.name;
+        if (threads == 1) {
+          EXPECT_EQ(reused_stats.worker_cpu_s, 0.0) << view.name;
+        } else {
+          EXPECT_GT(reused_stats.worker_cpu_s, 0.0) << view.name;
+        }
+        const Rect tile = intersect(reused.rect(), Rect{0, 0, 20, 17});
+        const Image clipped = renderer.render(camera, tile);
+        ASSERT_EQ(clipped.rect(), tile);
+        for (int y = tile.y0; y < tile.y1; ++y) {
+          for (int x = tile.x0; x < tile.x1; ++x) {
+            ASSERT_EQ(std::memcmp(&clipped.at(x, y), &fresh.at(x, y), sizeof(Rgba)), 0)
+                << view.name << " " << x << "," << y;
+          }
+        }
+      }
     }
   }
+}
+
+// The threads of this process (Linux lists them in /proc/self/task).
+std::set<long> process_threads() {
+  std::set<long> ids;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/task")) {
+    ids.insert(std::stol(e.path().filename().string()));
+  }
+  return ids;
+}
+
+// Whether thread `id` of this process has SIGINT and SIGTERM blocked (its status's SigBlk).
+bool blocks_terminating_signals(long id) {
+  std::ifstream status("/proc/self/task/" + std::to_string(id) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("SigBlk:", 0) != 0) continue;
+    const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+    const auto bit = [](int sig) { return 1ull << (sig - 1); };
+    return (mask & bit(SIGINT)) != 0 && (mask & bit(SIGTERM)) != 0;
+  }
+  return false;
+}
+
+// A renderer's threads start with the terminating signals blocked even when the thread making it
+// takes them (only the program's main thread is to handle them), live as long as the renderer,
+// and are gone when it is.
+TEST(BlockRenderer, ThreadsBlockTerminatingSignalsAndEndWithTheRenderer) {
+  const GridInfo grid = unit_cube_grid({24, 20, 18});
+  const Box3i all{glm::ivec3(0), grid.dims};
+  const VoxelBlock whole(grid, all, sample_field(default_gaussian_field(), grid, all));
+  const MinMaxOctree octree(whole);
+  sigset_t terminating, previous;
+  sigemptyset(&terminating);
+  sigaddset(&terminating, SIGINT);
+  sigaddset(&terminating, SIGTERM);
+  ASSERT_EQ(pthread_sigmask(SIG_UNBLOCK, &terminating, &previous), 0);
+  const std::set<long> before = process_threads();
+  std::set<long> started;
+  {
+    RenderSettings s;
+    s.mode = RenderMode::Dvr;
+    s.threads = 4;
+    const BlockRenderer renderer(whole, octree, all, s);
+    const Camera camera(views(grid, 30, 30).front().spec);
+    for (int frame = 0; frame < 3; ++frame) (void)renderer.render(camera);
+    for (long id : process_threads()) {
+      if (before.count(id) == 0) started.insert(id);
+    }
+    EXPECT_EQ(started.size(), 3u);
+    for (long id : started) EXPECT_TRUE(blocks_terminating_signals(id)) << "thread " << id;
+  }
+  ASSERT_EQ(pthread_sigmask(SIG_SETMASK, &previous, nullptr), 0);
+  // A joined thread's entry leaves the list a moment after it has ended.
+  const auto left = [&] {
+    const std::set<long> now = process_threads();
+    return std::count_if(started.begin(), started.end(), [&](long id) { return now.count(id); });
+  };
+  for (int i = 0; i < 1000 && left() > 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_EQ(left(), 0);
 }
 
 // What lets the caster start and end a ray at its pixel's depths: every sample of the ray whose
@@ -283,6 +375,8 @@ TEST(ContributionMask, EveryThreadCountGivesTheSameMask) {
   const VoxelBlock whole(grid, all, sample_field(default_gaussian_field(), grid, all));
   const MinMaxOctree octree(whole);
   std::int64_t marked = 0;
+  // Each pool serves every mode and view in turn, as a renderer's serves its frames.
+  detail::WorkerPool two(2), three(3), seven(7);
   for (RenderMode mode : {RenderMode::Iso, RenderMode::Dvr}) {
     RenderSettings s;
     s.mode = mode;
@@ -291,9 +385,10 @@ TEST(ContributionMask, EveryThreadCountGivesTheSameMask) {
       const Camera camera(view.spec);
       const Rect rect = camera.bounding_rect(owned_world_box(grid, all));
       const detail::ContributionMask one(camera, caster, rect);
-      for (int threads : {2, 3, 7}) {
+      for (detail::WorkerPool* pool : {&two, &three, &seven}) {
+        const int threads = pool->threads();
         RenderStats stats;
-        const detail::ContributionMask many(camera, caster, rect, threads, &stats);
+        const detail::ContributionMask many(camera, caster, rect, pool, &stats);
         EXPECT_EQ(many.count(), one.count()) << view.name << ", " << threads << " threads";
         for (int y = rect.y0; y < rect.y1; ++y) {
           for (int x = rect.x0; x < rect.x1; ++x) {

@@ -35,8 +35,9 @@
 //   within the tolerance can be smoothed over. Adaptive sampling is not exact and NOT partition
 //   invariant (DESIGN.md invariant 1 holds only with adaptive off): each block decides its own
 //   subdivision from its own colours.
-// - threads: rows (or lattice squares) of the local image shared by std::thread workers; every
-//   thread count gives the identical image.
+// - threads: rows (or lattice squares) of the local image shared by worker threads, which a
+//   BlockRenderer starts once and keeps for its frames; every thread count gives the identical
+//   image.
 #pragma once
 
 #include <cstdint>
@@ -102,8 +103,8 @@ struct RenderStats {
   std::uint64_t shadings = 0;
   // Pixels of the local image that adaptive sampling filled by interpolation (not cast).
   std::uint64_t interpolated_px = 0;
-  // CPU seconds of the worker threads a render started (threads > 1), beside the calling
-  // thread's own, which the caller measures.
+  // CPU seconds the worker threads spent on a render (threads > 1), beside the calling thread's
+  // own, which the caller measures.
   double worker_cpu_s = 0.0;
 
   void add(const RenderStats& o) {
@@ -126,7 +127,8 @@ int ghost_voxels(const RenderSettings& settings);
 
 namespace detail {
 class BlockCaster;
-}
+class WorkerPool;
+}  // namespace detail
 
 // One block's renderer for fixed settings: what does not depend on the camera (the transfer
 // function's step table, every octree node's skip flag and the levels skips jump by) is built
@@ -152,6 +154,7 @@ class BlockRenderer {
  private:
   Box3i owned_;
   std::unique_ptr<detail::BlockCaster> caster_;
+  std::unique_ptr<detail::WorkerPool> pool_;  // settings.threads - 1 threads, across frames
 };
 
 // One frame of a BlockRenderer made for this call: the same image, with the set-up paid each time.
