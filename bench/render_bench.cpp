@@ -29,6 +29,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "block_caster.h"
@@ -36,6 +37,7 @@
 #include "deltacast/image.h"
 #include "deltacast/min_max_octree.h"
 #include "deltacast/ray_caster.h"
+#include "workers.h"
 
 namespace deltacast {
 namespace {
@@ -187,6 +189,27 @@ void BM_Over(benchmark::State& state) {
                           static_cast<std::int64_t>(sizeof(Rgba)));
 }
 BENCHMARK(BM_Over)->Arg(256);
+
+// A parallel step's own cost, its work nothing: two threads of a renderer's pool woken and
+// waited for (workers.h), against a thread started and joined for the step.
+void BM_PoolStep(benchmark::State& state) {
+  detail::WorkerPool pool(2);
+  RenderStats stats;
+  for (auto _ : state)
+    pool.run(
+        2, [](RenderStats& s) { benchmark::DoNotOptimize(&s); }, stats);
+}
+BENCHMARK(BM_PoolStep)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+void BM_ThreadPerStep(benchmark::State& state) {
+  RenderStats stats;
+  for (auto _ : state) {
+    std::thread t([&stats] { benchmark::DoNotOptimize(&stats); });
+    benchmark::DoNotOptimize(&stats);
+    t.join();
+  }
+}
+BENCHMARK(BM_ThreadPerStep)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 // --- the table ----------------------------------------------------------------------------
 

@@ -5,6 +5,8 @@
 
 #include <csignal>
 
+#include <immintrin.h>
+
 #include "deltacast/clocks.h"
 
 namespace deltacast::detail {
@@ -29,11 +31,32 @@ WorkerPool::~WorkerPool() {
   for (std::thread& t : threads_) t.join();
 }
 
+template <class Done>
+bool WorkerPool::watch(const Done& done) {
+  const auto end = std::chrono::steady_clock::now() + kSpin;
+  for (;;) {
+    for (int i = 0; i < 32; ++i) {
+      if (done()) return true;
+      _mm_pause();
+    }
+    if (std::chrono::steady_clock::now() >= end) return done();
+  }
+}
+
 void WorkerPool::serve(std::size_t index) {
   std::uint64_t seen = 0;
-  std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
-    wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+    const auto woken = [&] {
+      return stop_.load(std::memory_order_acquire) ||
+             generation_.load(std::memory_order_acquire) != seen;
+    };
+    std::unique_lock<std::mutex> lock(mutex_, std::defer_lock);
+    if (!watch(woken)) {
+      lock.lock();
+      wake_.wait(lock, woken);
+    } else {
+      lock.lock();
+    }
     if (stop_) return;
     seen = generation_;
     if (index >= active_) continue;
@@ -45,7 +68,10 @@ void WorkerPool::serve(std::size_t index) {
     call(work, s);
     s.worker_cpu_s += thread_cpu_seconds() - cpu0;
     lock.lock();
-    if (--pending_ == 0) done_.notify_one();
+    // Released: the stats written above are the calling thread's to read once it sees zero.
+    const bool last = pending_.fetch_sub(1, std::memory_order_release) == 1;
+    lock.unlock();
+    if (last) done_.notify_one();
   }
 }
 
@@ -71,8 +97,10 @@ void WorkerPool::run_step(int workers, Call call, const void* work, RenderStats&
     bool wait;
     ~WaitForPool() {
       if (!wait) return;
+      const auto done = [&] { return pool.pending_.load(std::memory_order_acquire) == 0; };
+      if (watch(done)) return;
       std::unique_lock<std::mutex> lock(pool.mutex_);
-      pool.done_.wait(lock, [&] { return pool.pending_ == 0; });
+      pool.done_.wait(lock, done);
     }
   };
   {

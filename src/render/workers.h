@@ -2,6 +2,8 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -16,6 +18,10 @@ namespace deltacast::detail {
 // threads - 1 threads started once (with SIGINT and SIGTERM blocked, whatever the starting
 // thread's mask: the process's signals go to its main thread only) and woken for each parallel
 // step; the calling thread works as one of them. Joined when the pool is destroyed.
+// A thread done with a step watches for the next one for kSpin before it sleeps, and the calling
+// thread done with its part watches for the others' end as long before it sleeps: a frame's
+// steps follow each other within tens of microseconds, about what a sleeping thread takes to
+// wake. The watching is not counted in worker_cpu_s.
 class WorkerPool {
  public:
   explicit WorkerPool(int threads);
@@ -43,20 +49,25 @@ class WorkerPool {
     RenderStats stats;
   };
 
+  static constexpr std::chrono::microseconds kSpin{50};
+
   void run_step(int workers, Call call, const void* work, RenderStats& stats);
   void serve(std::size_t index);
+  // Waits up to kSpin, without sleeping, for done() to turn true; returns it.
+  template <class Done>
+  static bool watch(const Done& done);
 
   std::vector<std::thread> threads_;
   std::vector<OwnLine> local_;  // [0] the calling thread's, [i] threads_[i - 1]'s
   std::mutex step_;             // held through a step
   std::mutex mutex_;            // guards what follows
   std::condition_variable wake_, done_;
-  std::uint64_t generation_ = 0;  // bumped per step
-  std::size_t active_ = 0;        // the step's threads, the calling one included
-  std::size_t pending_ = 0;       // pool threads of the step not yet done
+  std::atomic<std::uint64_t> generation_{0};  // bumped per step
+  std::size_t active_ = 0;                    // the step's threads, the calling one included
+  std::atomic<std::size_t> pending_{0};       // pool threads of the step not yet done
   Call call_ = nullptr;
   const void* work_ = nullptr;
-  bool stop_ = false;
+  std::atomic<bool> stop_{false};
 };
 
 // pool->run, or work(stats) on the calling thread alone without a pool.
