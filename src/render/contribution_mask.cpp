@@ -256,6 +256,9 @@ std::vector<ContributionMask::Mark> ContributionMask::collect_marks(const Camera
         }
       },
       stats);
+  std::size_t count = marks.size();
+  for (const std::vector<Mark>& f : found) count += f.size();
+  marks.reserve(count);
   for (const std::vector<Mark>& f : found) marks.insert(marks.end(), f.begin(), f.end());
   return marks;
 }
@@ -276,6 +279,25 @@ std::vector<glm::ivec2> ContributionMask::column_spans(const std::vector<Mark>& 
   return spans;
 }
 
+std::vector<int> ContributionMask::band_edges(int bands) const {
+  const auto width = [&](int y) {
+    const glm::ivec2 s = spans_[static_cast<std::size_t>(y - rect_.y0)];
+    return std::int64_t{std::max(s.y - s.x, 0)};
+  };
+  std::int64_t total = 0;
+  for (int y = rect_.y0; y < rect_.y1; ++y) total += width(y);
+  // Band b starts at the first row with at least b / bands of the pixels above it.
+  std::vector<int> edges{rect_.y0};
+  std::int64_t above = 0;
+  for (int y = rect_.y0; y < rect_.y1; above += width(y++)) {
+    while (static_cast<int>(edges.size()) < bands && above * bands >= total * std::ssize(edges)) {
+      edges.push_back(y);
+    }
+  }
+  edges.resize(static_cast<std::size_t>(bands) + 1, rect_.y1);
+  return edges;
+}
+
 void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, WorkerPool* pool,
                             int threads, RenderStats& stats) {
   std::vector<Mark> marks = collect_marks(camera, caster, pool, threads, stats);
@@ -292,16 +314,16 @@ void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, Wor
     marks = std::move(sorted);
   }
   // Each thread marks a band of rows of its own, so no two write the same pixel: most nodes' rows
-  // lie in one band.
+  // lie in one band. The bands hold about as many pixels of the rows' columns (those the marking
+  // tests) each, not as many rows: the volume's rows on screen are wider in its middle.
+  const std::vector<int> edges = band_edges(threads);
   std::atomic<int> next_band{0};
   detail::run_workers(
       pool, threads,
       [&](RenderStats&) {
         const int band = next_band++;
-        const auto edge = [&](int b) {
-          return rect_.y0 + static_cast<int>(std::int64_t{rect_.height()} * b / threads);
-        };
-        const glm::ivec2 rows(edge(band), edge(band + 1));
+        const glm::ivec2 rows(edges[static_cast<std::size_t>(band)],
+                              edges[static_cast<std::size_t>(band) + 1]);
         if (perspective) {
           set_up_rays(camera, rows, spans_, ray_data.get());
           mark_rays(camera, caster.grid(), marks, ray_data.get(), rows);

@@ -85,6 +85,9 @@ class ContributionMask {
   // Per row of the rect, the columns [x, y) that the marks' pixels to test cover (Mark::rays with
   // a perspective camera, else Mark::rect).
   std::vector<glm::ivec2> column_spans(const std::vector<Mark>& marks, bool perspective) const;
+  // The first rows of `bands` bands of the rect, then its end: about as many pixels of the rows'
+  // columns (spans_) in each.
+  std::vector<int> band_edges(int bands) const;
   // Marks the pixels and depths of every node that may contribute, with `threads` of `pool`'s
   // threads.
   void mark(const Camera& camera, const BlockCaster& caster, WorkerPool* pool, int threads,
