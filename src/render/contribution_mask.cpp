@@ -131,7 +131,8 @@ void ContributionMask::set_up_rays(const Camera& camera, glm::ivec2 rows,
 // on both sides is not tested again (the node's depth range holds the stretch, so the min and the
 // max would not change: the result does not depend on the order).
 void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
-                                 const std::vector<Mark>& marks, const float* ray_data,
+                                 const std::vector<Mark>& marks,
+                                 const std::vector<std::uint32_t>& order, const float* ray_data,
                                  glm::ivec2 rows) {
   const std::size_t px = near_.size();
   const float* const ix = ray_data;
@@ -140,7 +141,8 @@ void ContributionMask::mark_rays(const Camera& camera, const GridInfo& grid,
   const float* const len = iz + px;
   const glm::vec3 eye = camera.spec().eye;
   const glm::vec3 grow = slab_growth(grid);
-  for (const Mark& m : marks) {
+  for (const std::uint32_t k : order) {
+    const Mark& m = marks[k];
     const glm::vec3 lo = m.box.lo - grow - eye, hi = m.box.hi + grow - eye;
     for (int y = std::max(m.rays.y0, rows.x); y < std::min(m.rays.y1, rows.y); ++y) {
       const std::size_t row = index(m.rays.x0, y);
@@ -300,18 +302,17 @@ std::vector<int> ContributionMask::band_edges(int bands) const {
 
 void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, WorkerPool* pool,
                             int threads, RenderStats& stats) {
-  std::vector<Mark> marks = collect_marks(camera, caster, pool, threads, stats);
+  const std::vector<Mark> marks = collect_marks(camera, caster, pool, threads, stats);
   const bool perspective = !camera.spec().orthographic;
   // Written (set_up_rays) and read (mark_rays) only within the rows' columns: left uninitialised.
   std::unique_ptr<float[]> ray_data;
   spans_ = column_spans(marks, perspective);
+  // Nearest first (which pixel tests the depth check saves depends on it, not the mask): the
+  // marks taken through their order rather than copied into it.
+  std::vector<std::uint32_t> order;
   if (perspective) {
     ray_data.reset(new float[4 * near_.size()]);
-    // Nearest first (which pixel tests the depth check saves depends on it, not the mask).
-    std::vector<Mark> sorted;
-    sorted.reserve(marks.size());
-    for (const std::uint32_t i : nearest_first(marks)) sorted.push_back(marks[i]);
-    marks = std::move(sorted);
+    order = nearest_first(marks);
   }
   // Each thread marks a band of rows of its own, so no two write the same pixel: most nodes' rows
   // lie in one band. The bands hold about as many pixels of the rows' columns (those the marking
@@ -326,7 +327,7 @@ void ContributionMask::mark(const Camera& camera, const BlockCaster& caster, Wor
                               edges[static_cast<std::size_t>(band) + 1]);
         if (perspective) {
           set_up_rays(camera, rows, spans_, ray_data.get());
-          mark_rays(camera, caster.grid(), marks, ray_data.get(), rows);
+          mark_rays(camera, caster.grid(), marks, order, ray_data.get(), rows);
         } else {
           // Every pixel of a node's rectangle, with the node's depth range.
           for (const Mark& m : marks) mark_rect(m, rows);

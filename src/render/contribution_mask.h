@@ -96,8 +96,9 @@ class ContributionMask {
   void mark_rect(const Mark& m, glm::ivec2 rows);
   void set_up_rays(const Camera& camera, glm::ivec2 rows, const std::vector<glm::ivec2>& spans,
                    float* ray_data) const;
+  // The marks in `order`.
   void mark_rays(const Camera& camera, const GridInfo& grid, const std::vector<Mark>& marks,
-                 const float* ray_data, glm::ivec2 rows);
+                 const std::vector<std::uint32_t>& order, const float* ray_data, glm::ivec2 rows);
 
   Rect rect_;
   int w_;
