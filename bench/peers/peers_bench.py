@@ -19,6 +19,8 @@ Every tool reads the same raw float32 volume that this script writes. Sections:
             deltacast on one rank, in the same run, alternating, for each size, mode and thread
             count: ms per frame and deltacast's fraction of VTK's time. The frames of 192^3 (or
             the size nearest it) are saved side by side in bench/peers/ as PNG.
+  shading   deltacast's dvr with --shade on against --shade off, alternating, for each size and
+            thread count: the render phase's ratio.
   frames    whole frames at 1 and 2 ranks against pvbatch with IceT (Debian's paraview, offscreen
             under Xvfb); skipped with a note when pvbatch is absent.
   composite IceT's compositing time alone (pvbatch's timer log: IceT's composite and collect
@@ -30,7 +32,7 @@ The first run makes a venv under bench/peers/.venv (vtk, numpy, OpenEXR from PyP
 Debian's libosmesa6 when it is missing; the frames and composite sections need Debian's paraview
 and xvfb (installed with --install-paraview) and run pvbatch under an Xvfb server of their own.
 
-    bench/peers/peers_bench.py [--exe build/src/app/deltacast] [--sections render,frames,composite]
+    bench/peers/peers_bench.py [--exe build/src/app/deltacast] [--sections render,shading,frames,composite]
         [--sizes 64,128,192,256] [--modes iso,dvr] [--threads 1,2] [--frames 10] [--rounds 3]
 """
 import argparse
@@ -580,11 +582,34 @@ def section_composite(a, workdir):
     return rows
 
 
+def section_shading(a, workdir):
+    """Shaded dvr (--shade on: gradient lighting of every sample with opacity) against unshaded
+    dvr, deltacast alone, alternating within each round; the render phase's ratio."""
+    sizes = [int(s) for s in a.sizes.split(",")]
+    print(f"# shading: dvr, one rank, {IMAGE}x{IMAGE}, {a.frames} frames orbiting, best of "
+          f"{a.rounds} rounds (--shade off then on, alternating); load {load_line()}")
+    print(f"{'size':>4} {'thr':>3} {'off_render_ms':>13} {'on_render_ms':>12} {'on/off':>6}")
+    rows = []
+    for n in sizes:
+        raw, tf = write_scene_files(workdir, n)
+        for threads in [int(t) for t in a.threads.split(",")]:
+            best = {"off": math.inf, "on": math.inf}
+            for _ in range(a.rounds):
+                for shade in ("off", "on"):
+                    dc = deltacast_frame_ms(a.exe, raw, tf, n, "dvr", threads, a.frames,
+                                            extra=("--shade", shade))
+                    best[shade] = min(best[shade], dc["render"])
+            rows.append({"size": n, "threads": threads, **best})
+            print(f"{n:>4} {threads:>3} {best['off']:>13.2f} {best['on']:>12.2f} "
+                  f"{best['on'] / best['off']:>6.2f}", flush=True)
+    return rows
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--exe", default=os.path.join(ROOT, "build", "src", "app", "deltacast"))
-    p.add_argument("--sections", default="render,frames,composite",
-                   help="comma list of render, frames, composite")
+    p.add_argument("--sections", default="render,shading,frames,composite",
+                   help="comma list of render, shading, frames, composite")
     p.add_argument("--sizes", default="64,128,192,256")
     p.add_argument("--modes", default="iso,dvr")
     p.add_argument("--threads", default="1,2")
@@ -598,10 +623,10 @@ def main():
                    help="install Debian's paraview and xvfb when missing")
     a = p.parse_args()
     sections = a.sections.split(",")
-    unknown = [s for s in sections if s not in ("render", "frames", "composite")]
+    unknown = [s for s in sections if s not in ("render", "shading", "frames", "composite")]
     if unknown:
-        sys.exit(f"--sections: {unknown[0]!r} is not a section (accepted: render, frames, "
-                 f"composite)")
+        sys.exit(f"--sections: {unknown[0]!r} is not a section (accepted: render, shading, "
+                 f"frames, composite)")
     if not os.access(a.exe, os.X_OK):
         sys.exit(f"{a.exe} is not an executable: build the deltacast target or give --exe")
     if a.install_paraview:
@@ -615,6 +640,8 @@ def main():
     try:
         if "render" in sections:
             section_render(a, workdir)
+        if "shading" in sections:
+            section_shading(a, workdir)
         if "frames" in sections:
             section_frames(a, workdir)
         if "composite" in sections:
