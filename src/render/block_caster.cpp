@@ -10,8 +10,12 @@
 namespace deltacast::detail {
 
 bool setup_ray(const Ray& ray, const GridInfo& grid, float dt, RaySetup* out) {
-  if (!make_sample_ray(ray, grid, dt, out)) return false;
-  out->inv_u_dir = 1.0f / out->u_dir;
+  return setup_ray(ray, grid, 1.0f / grid.spacing, dt, out);
+}
+
+bool setup_ray(const Ray& ray, const GridInfo& grid, const glm::vec3& inv_spacing, float dt,
+               RaySetup* out) {
+  if (!make_sample_ray(ray, grid, inv_spacing, dt, out, &out->inv_u_dir)) return false;
   for (int a = 0; a < 3; ++a) {
     out->origin4[a] = out->u_origin[a];
     out->dir4[a] = out->u_dir[a];
@@ -30,6 +34,7 @@ BlockCaster::BlockCaster(const VoxelBlock& voxels, const MinMaxOctree* octree, c
   box_hi_ = glm::vec3(owned.hi) - 0.5f;
   dt_ = step_world(voxels.grid(), settings);
   inv_dt_ = 1.0f / dt_;
+  inv_spacing_ = 1.0f / voxels.grid().spacing;
   half_inv_spacing_ = 0.5f * (1.0f / voxels.grid().spacing);
   if (settings.mode == RenderMode::Dvr) {
     table_ = StepTable(settings.tf, dt_, opacity_unit_world(voxels.grid(), settings));
@@ -68,7 +73,7 @@ bool BlockCaster::widest_available() {
 bool BlockCaster::find_samples(const Ray& ray, glm::vec2 depths, RaySetup* out, std::int64_t* k_lo,
                                std::int64_t* k_hi) const {
   RaySetup& r = *out;
-  if (!setup_ray(ray, voxels_.grid(), dt_, &r)) return false;
+  if (!setup_ray(ray, voxels_.grid(), inv_spacing_, dt_, &r)) return false;
   if (!(depths.x <= depths.y)) return false;
   // The samples to visit: within the depths, if given, and owned (decided from their float
   // positions, sample_range.h). A sample whose computed position lies in a node is within rounding

@@ -39,6 +39,9 @@ struct RaySetup : SampleRay {
 };
 
 bool setup_ray(const Ray& ray, const GridInfo& grid, float dt, RaySetup* out);
+// The same with inv_spacing = 1.0f / grid.spacing given.
+bool setup_ray(const Ray& ray, const GridInfo& grid, const glm::vec3& inv_spacing, float dt,
+               RaySetup* out);
 
 // VoxelBlock::gradient_index(u) bit for bit, its six reads taken four at a time
 // (CellSampler::locate4 and read4, whose lanes read as sample_index does): each lane's position
@@ -244,7 +247,8 @@ class BlockCaster {
   const int* brick_flags_ = nullptr;
   glm::vec3 box_lo_{0.0f}, box_hi_{0.0f};  // owned, half-open, index space
   float dt_ = 0.0f;
-  float inv_dt_ = 0.0f;  // 1 / dt_, for estimates only
+  float inv_dt_ = 0.0f;          // 1 / dt_, for estimates only
+  glm::vec3 inv_spacing_{0.0f};  // 1.0f / grid().spacing, as make_sample_ray takes it
   StepTable table_;
   bool shade_ = false;                // dvr with gradient shading
   glm::vec3 half_inv_spacing_{0.0f};  // 0.5 * (1 / spacing): central differences in world units

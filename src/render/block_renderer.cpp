@@ -87,6 +87,11 @@ void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
     bands[static_cast<std::size_t>(b)].next = edge(b);
     bands[static_cast<std::size_t>(b)].end = edge(b + 1);
   }
+  // The rays' column terms (Camera::ray_of), once a frame.
+  std::vector<glm::vec3> column_terms(static_cast<std::size_t>(rect.width()));
+  for (int x = rect.x0; x < rect.x1; ++x) {
+    column_terms[static_cast<std::size_t>(x - rect.x0)] = camera.ray_column(x);
+  }
   std::atomic<int> next_worker{0};
   const auto work = [&](RenderStats& local) {
     const int own = next_worker++;
@@ -99,6 +104,10 @@ void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
           // one at a time), the last one alone; with a mask only within its columns.
           const auto depths = [&](int x) { return mask ? mask->depths(x, y) : kAllDepths; };
           const glm::ivec2 columns = mask ? mask->columns(y) : glm::ivec2(rect.x0, rect.x1);
+          const glm::vec3 row = camera.ray_row(y);
+          const auto ray = [&](int x) {
+            return camera.ray_of(column_terms[static_cast<std::size_t>(x - rect.x0)], row);
+          };
           int waiting = -1;
           for (int x = columns.x; x < columns.y; ++x) {
             if (mask && !mask->marked(x, y)) continue;
@@ -107,12 +116,12 @@ void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
               waiting = x;
               continue;
             }
-            caster.cast_pair(camera.ray(waiting, y), depths(waiting), camera.ray(x, y), depths(x),
-                             local, &image.at(waiting, y), &image.at(x, y));
+            caster.cast_pair(ray(waiting), depths(waiting), ray(x), depths(x), local,
+                             &image.at(waiting, y), &image.at(x, y));
             waiting = -1;
           }
           if (waiting >= 0) {
-            image.at(waiting, y) = caster.cast(camera.ray(waiting, y), local, depths(waiting));
+            image.at(waiting, y) = caster.cast(ray(waiting), local, depths(waiting));
           }
         }
       }

@@ -72,12 +72,19 @@ Camera::Camera(const CameraSpec& spec) : spec_(spec) {
   half_w_ = half_h_ * static_cast<float>(spec.width_px) / static_cast<float>(spec.height_px);
 }
 
+// The ray is (eye + sx right) + sy up along forward (orthographic) or from the eye along
+// normalize((forward + sx right) + sy up) (perspective), cut after the column's sum.
+glm::vec3 Camera::ray_column(int x) const {
+  return (spec_.orthographic ? spec_.eye : forward_) + screen_x(x) * right_;
+}
+
+Ray Camera::ray_of(const glm::vec3& column, const glm::vec3& row) const {
+  if (spec_.orthographic) return {column + row, forward_};
+  return {spec_.eye, glm::normalize(column + row)};
+}
+
 Ray Camera::ray(int x, int y) const {
-  const float sx = screen_x(x), sy = screen_y(y);
-  if (spec_.orthographic) {
-    return {spec_.eye + sx * right_ + sy * up_, forward_};
-  }
-  return {spec_.eye, glm::normalize(forward_ + sx * right_ + sy * up_)};
+  return ray_of(ray_column(x), ray_row(y));
 }
 
 std::optional<glm::vec2> Camera::project(const glm::vec3& world) const {
@@ -264,6 +271,11 @@ CameraSpec orbit(const CameraSpec& start, int frame, float degrees_per_frame) {
 
 Interval intersect_box(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& lo,
                        const glm::vec3& hi) {
+  return intersect_box(origin, dir, 1.0f / dir, lo, hi);
+}
+
+Interval intersect_box(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& inv,
+                       const glm::vec3& lo, const glm::vec3& hi) {
   float t0 = -std::numeric_limits<float>::infinity();
   float t1 = std::numeric_limits<float>::infinity();
   for (int a = 0; a < 3; ++a) {
@@ -271,9 +283,8 @@ Interval intersect_box(const glm::vec3& origin, const glm::vec3& dir, const glm:
       if (origin[a] < lo[a] || origin[a] > hi[a]) return {};
       continue;
     }
-    const float inv = 1.0f / dir[a];
-    float ta = (lo[a] - origin[a]) * inv;
-    float tb = (hi[a] - origin[a]) * inv;
+    float ta = (lo[a] - origin[a]) * inv[a];
+    float tb = (hi[a] - origin[a]) * inv[a];
     if (ta > tb) std::swap(ta, tb);
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);

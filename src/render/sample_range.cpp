@@ -9,13 +9,19 @@
 namespace deltacast {
 
 bool make_sample_ray(const Ray& ray, const GridInfo& grid, float dt, SampleRay* out) {
-  const glm::vec3 inv_spacing = 1.0f / grid.spacing;
+  glm::vec3 inv_u_dir;
+  return make_sample_ray(ray, grid, 1.0f / grid.spacing, dt, out, &inv_u_dir);
+}
+
+bool make_sample_ray(const Ray& ray, const GridInfo& grid, const glm::vec3& inv_spacing, float dt,
+                     SampleRay* out, glm::vec3* inv_u_dir) {
   out->u_origin = (ray.origin - grid.origin) * inv_spacing - 0.5f;
   out->u_dir = ray.dir * inv_spacing;
   out->dir = ray.dir;
   out->dt = dt;
-  const Interval whole =
-      intersect_box(out->u_origin, out->u_dir, glm::vec3(-0.5f), glm::vec3(grid.dims) - 0.5f);
+  *inv_u_dir = 1.0f / out->u_dir;
+  const Interval whole = intersect_box(out->u_origin, out->u_dir, *inv_u_dir, glm::vec3(-0.5f),
+                                       glm::vec3(grid.dims) - 0.5f);
   if (whole.empty() || whole.t1 < 0.0f) return false;
   out->t0 = std::max(whole.t0, 0.0f);
   // Two samples of slack past the exit: the run search below decides ownership exactly, this

@@ -49,6 +49,12 @@ class Camera {
   glm::vec3 forward() const { return forward_; }
 
   Ray ray(int x, int y) const;
+  // ray(x, y) from its column's and its row's terms, the same bits: a row's pixels share the
+  // row's term and a frame's rows the columns'. ray_column(x) is the ray's origin (orthographic)
+  // or unnormalised direction (perspective) before its row's part, ray_row(y) that part.
+  glm::vec3 ray_column(int x) const;
+  glm::vec3 ray_row(int y) const { return screen_y(y) * up_; }
+  Ray ray_of(const glm::vec3& column, const glm::vec3& row) const;
   // For a perspective camera, ray(x, y).dir before it is normalised: forward + sx right + sy up,
   // the same line from the eye.
   glm::vec3 heading(int x, int y) const {
@@ -132,5 +138,8 @@ struct Interval {
 };
 Interval intersect_box(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& lo,
                        const glm::vec3& hi);
+// The same with inv = 1.0f / dir, computed by the caller (which may need it itself).
+Interval intersect_box(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& inv,
+                       const glm::vec3& lo, const glm::vec3& hi);
 
 }  // namespace deltacast

@@ -35,6 +35,10 @@ struct SampleRay {
 // Sets up a ray's samples in the volume; false when the ray misses it. Every block calls this
 // with the same ray and grid and gets the same result.
 bool make_sample_ray(const Ray& ray, const GridInfo& grid, float dt, SampleRay* out);
+// The same with inv_spacing = 1.0f / grid.spacing given, also setting *inv_u_dir to
+// 1.0f / out->u_dir (which the box's intersection takes).
+bool make_sample_ray(const Ray& ray, const GridInfo& grid, const glm::vec3& inv_spacing, float dt,
+                     SampleRay* out, glm::vec3* inv_u_dir);
 
 struct SampleRun {
   std::int64_t begin = 0, end = 0;  // [begin, end)
