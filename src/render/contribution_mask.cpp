@@ -109,10 +109,16 @@ void ContributionMask::set_up_rays(const Camera& camera, glm::ivec2 rows,
   float* const iy = ix + px;
   float* const iz = iy + px;
   float* const len = iz + px;
+  // Camera::heading(x, y) from its column's terms (once per call) and its row's.
+  std::vector<glm::vec3> column_terms(static_cast<std::size_t>(rect_.width()));
+  for (int x = rect_.x0; x < rect_.x1; ++x) {
+    column_terms[static_cast<std::size_t>(x - rect_.x0)] = camera.ray_column(x);
+  }
   for (int y = rows.x; y < rows.y; ++y) {
     const glm::ivec2 span = spans[static_cast<std::size_t>(y - rect_.y0)];
+    const glm::vec3 row = camera.ray_row(y);
     for (int x = span.x; x < span.y; ++x) {
-      const glm::vec3 h = camera.heading(x, y);
+      const glm::vec3 h = column_terms[static_cast<std::size_t>(x - rect_.x0)] + row;
       const std::size_t i = index(x, y);
       const auto inverse = [](float c) { return c != 0.0f ? 1.0f / c : std::copysign(1e30f, c); };
       ix[i] = inverse(h.x);

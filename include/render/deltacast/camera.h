@@ -57,9 +57,7 @@ class Camera {
   Ray ray_of(const glm::vec3& column, const glm::vec3& row) const;
   // For a perspective camera, ray(x, y).dir before it is normalised: forward + sx right + sy up,
   // the same line from the eye.
-  glm::vec3 heading(int x, int y) const {
-    return forward_ + screen_x(x) * right_ + screen_y(y) * up_;
-  }
+  glm::vec3 heading(int x, int y) const { return ray_column(x) + ray_row(y); }
 
   // Continuous screen position of a world point (pixel centres at +0.5), or nothing when the point
   // is not in front of a perspective eye.
