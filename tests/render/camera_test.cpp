@@ -79,6 +79,24 @@ TEST(Camera, ProjectInvertsRay) {
   }
 }
 
+// The contribution mask's slab tests take heading() for the pixel's ray: normalised, it is the
+// ray's direction bit for bit.
+TEST(Camera, HeadingNormalisedIsTheRaysDirection) {
+  CameraSpec spec;
+  spec.eye = {-1.3f, 2.4f, 0.7f};
+  spec.look_at = {0.4f, 0.5f, 0.6f};
+  spec.up = {0.2f, 0.1f, 1.0f};
+  spec.width_px = 37;
+  spec.height_px = 23;
+  const Camera camera(spec);
+  for (int y = 0; y < spec.height_px; ++y) {
+    for (int x = 0; x < spec.width_px; ++x) {
+      const glm::vec3 d = glm::normalize(camera.heading(x, y)), r = camera.ray(x, y).dir;
+      ASSERT_TRUE(d.x == r.x && d.y == r.y && d.z == r.z) << x << "," << y;
+    }
+  }
+}
+
 // A 96x80 view of the unit cube's centre from `eye`, perspective or orthographic (height 1.5).
 CameraSpec centre_view(const glm::vec3& eye, bool ortho, const glm::vec3& up) {
   CameraSpec spec;

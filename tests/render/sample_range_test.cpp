@@ -124,6 +124,38 @@ TEST(SampleRange, RayAlongAFaceStaysInOneBlock) {
   EXPECT_EQ(run.end, 40);  // 1 / 0.025 samples along z
 }
 
+// The overload with 1 / spacing given sets up the same ray, and 1 / u_dir with it.
+TEST(SampleRange, GivenReciprocalsGiveTheSameRay) {
+  GridInfo grid = unit_cube_grid({20, 12, 7});
+  grid.spacing = {0.05f, 0.083f, 0.14f};
+  const glm::vec3 inv_spacing = 1.0f / grid.spacing;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  int set_up = 0;
+  for (int i = 0; i < 400; ++i) {
+    // Towards a point inside the volume, mostly; from a point in a face's plane, every fourth.
+    const glm::vec3 target(0.5f + 0.4f * u(rng), 0.5f + 0.4f * u(rng), 0.5f + 0.4f * u(rng));
+    glm::vec3 from = target + 1.5f * glm::vec3(u(rng), u(rng), u(rng));
+    if (i % 4 == 1) from[i % 3] = target[i % 3];
+    if (glm::length(target - from) < 1e-3f) continue;
+    const Ray ray{from, glm::normalize(target - from)};
+    SampleRay a, b;
+    glm::vec3 inv(0.0f);
+    const bool has_a = make_sample_ray(ray, grid, 0.01f, &a);
+    ASSERT_EQ(make_sample_ray(ray, grid, inv_spacing, 0.01f, &b, &inv), has_a);
+    if (!has_a) continue;
+    ++set_up;
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(a.u_origin[c], b.u_origin[c]);
+      EXPECT_EQ(a.u_dir[c], b.u_dir[c]);
+      EXPECT_EQ(inv[c], 1.0f / b.u_dir[c]);
+    }
+    EXPECT_EQ(a.t0, b.t0);
+    EXPECT_EQ(a.k_max, b.k_max);
+  }
+  EXPECT_GT(set_up, 50);
+}
+
 TEST(SampleRange, MissingRayHasNoSamples) {
   const GridInfo grid = unit_cube_grid({8, 8, 8});
   SampleRay sr;
