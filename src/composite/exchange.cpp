@@ -213,11 +213,7 @@ std::vector<Fragment> redistribute(Communicator& comm, const LocalImage& mine,
     const int dest = owner[static_cast<std::size_t>(region)];
     if (dest == me) {
       Fragment kept{mine.block, region, Image(r)};
-      for (int y = r.y0; y < r.y1; ++y) {
-        for (int x = r.x0; x < r.x1; ++x) {
-          kept.image.at(x, y) = wire_rounded(mine.image.at(x, y), format);
-        }
-      }
+      copy_wire_rounded(mine.image, r, format, kept.image);
       fragments.push_back(std::move(kept));
       local.bytes_kept_local += fragment_wire_bytes(r, format);
     } else {

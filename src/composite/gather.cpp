@@ -42,38 +42,49 @@ Image gather(Communicator& comm, const RegionGrid& grid, const std::vector<int>&
              const std::vector<Image>& my_region_images, int root, WirePixelFormat format,
              FragmentEncoding encoding) {
   DELTACAST_CHECK_EQ(owner.size(), static_cast<std::size_t>(grid.count()));
+  const bool is_root = comm.rank() == root;
   const std::vector<int> mine = regions_of(owner, comm.rank());
   DELTACAST_CHECK_EQ(my_region_images.size(), mine.size());
-
-  std::vector<std::byte> bytes;
   for (std::size_t i = 0; i < mine.size(); ++i) {
-    const Rect r = grid.rect(mine[i]);
-    DELTACAST_CHECK(my_region_images[i].rect() == r);
-    append_fragment(bytes, kCompositedBlock, mine[i], my_region_images[i], r, format, encoding);
+    DELTACAST_CHECK(my_region_images[i].rect() == grid.rect(mine[i]));
   }
 
+  // The root's own regions go into the frame as they would arrive, without a wire round trip.
+  std::vector<std::byte> bytes;
+  if (!is_root) {
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      append_fragment(bytes, kCompositedBlock, mine[i], my_region_images[i], grid.rect(mine[i]),
+                      format, encoding);
+    }
+  }
   std::vector<std::size_t> counts;
-  if (comm.rank() == root) {
+  if (is_root) {
     counts.assign(static_cast<std::size_t>(comm.size()), 0);
     for (int region = 0; region < grid.count(); ++region) {
       const int o = owner[static_cast<std::size_t>(region)];
       DELTACAST_CHECK(o >= 0 && o < comm.size());
-      counts[static_cast<std::size_t>(o)] +=
-          fragment_max_bytes(grid.rect(region), format, encoding);
+      if (o != root) {
+        counts[static_cast<std::size_t>(o)] +=
+            fragment_max_bytes(grid.rect(region), format, encoding);
+      }
     }
   }
   const std::vector<std::byte> all =
       gather_parts(comm, bytes, counts, root, encoding == FragmentEncoding::Sparse);
-  if (comm.rank() != root) return Image{};
+  if (!is_root) return Image{};
 
+  Image frame(grid.screen());
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    copy_wire_rounded(my_region_images[i], grid.rect(mine[i]), format, frame);
+  }
   // Parts arrive in rank order, each rank's regions ascending: the same walk as regions_of.
   const std::vector<Fragment> regions = decode_fragments(all, format);
-  DELTACAST_CHECK_EQ(regions.size(), static_cast<std::size_t>(grid.count()));
   std::vector<int> expected;
   for (int rank = 0; rank < comm.size(); ++rank) {
+    if (rank == root) continue;
     for (int region : regions_of(owner, rank)) expected.push_back(region);
   }
-  Image frame(grid.screen());
+  DELTACAST_CHECK_EQ(regions.size(), expected.size());
   for (std::size_t i = 0; i < regions.size(); ++i) {
     const Fragment& f = regions[i];
     if (f.block != kCompositedBlock || f.region != expected[i] ||
@@ -81,10 +92,8 @@ Image gather(Communicator& comm, const RegionGrid& grid, const std::vector<int>&
       throw InternalError("gather: region " + std::to_string(f.region) + " arrived where region " +
                           std::to_string(expected[i]) + " was expected");
     }
-    const Rect& r = f.image.rect();
-    for (int y = r.y0; y < r.y1; ++y) {
-      for (int x = r.x0; x < r.x1; ++x) frame.at(x, y) = f.image.at(x, y);
-    }
+    // Decoded, so already in the wire's values: a copy.
+    copy_wire_rounded(f.image, f.image.rect(), WirePixelFormat::Float32, frame);
   }
   return frame;
 }

@@ -182,9 +182,7 @@ void add_round(SwapRound round, SwapStats& total) {
 // src's pixels inside `rect`, each rounded to the wire format.
 Image wire_rounded_copy(const Image& src, const Rect& rect, WirePixelFormat format) {
   Image out(rect);
-  for (int y = rect.y0; y < rect.y1; ++y) {
-    for (int x = rect.x0; x < rect.x1; ++x) out.at(x, y) = wire_rounded(src.at(x, y), format);
-  }
+  copy_wire_rounded(src, rect, format, out);
   return out;
 }
 

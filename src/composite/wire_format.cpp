@@ -137,6 +137,22 @@ Rgba wire_rounded(const Rgba& p, WirePixelFormat format) {
   return out;
 }
 
+void copy_wire_rounded(const Image& source, const Rect& rect, WirePixelFormat format, Image& dest) {
+  if (rect.empty()) return;
+  DELTACAST_CHECK(intersect(rect, source.rect()) == rect);
+  DELTACAST_CHECK(intersect(rect, dest.rect()) == rect);
+  const auto width = static_cast<std::size_t>(rect.width());
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    const Rgba* in = &source.at(rect.x0, y);
+    Rgba* out = &dest.at(rect.x0, y);
+    if (format == WirePixelFormat::Float32) {
+      std::copy(in, in + width, out);
+    } else {
+      for (std::size_t i = 0; i < width; ++i) out[i] = wire_rounded(in[i], format);
+    }
+  }
+}
+
 std::size_t fragment_wire_bytes(const Rect& rect, WirePixelFormat format) {
   DELTACAST_CHECK(!rect.empty());
   return kFragmentHeaderBytes + static_cast<std::size_t>(rect.area()) * wire_pixel_bytes(format);

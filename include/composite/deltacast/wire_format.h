@@ -81,6 +81,11 @@ float float_from_unorm8(std::uint8_t q);
 // What a pixel becomes after encoding and decoding in `format` (the identity for Float32).
 Rgba wire_rounded(const Rgba& p, WirePixelFormat format);
 
+// Writes source's pixels inside `rect` to the same pixels of `dest`, each wire_rounded (for
+// Float32 a copy of rows): a fragment a rank keeps for itself, without encoding it. `rect` must lie
+// inside both images.
+void copy_wire_rounded(const Image& source, const Rect& rect, WirePixelFormat format, Image& dest);
+
 // The layout of a fragment's pixels: all of them, or only the active ones with their runs.
 enum class FragmentEncoding : std::uint8_t { Dense, Sparse };
 
