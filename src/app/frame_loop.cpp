@@ -155,15 +155,14 @@ Image FramePipeline::timed_gather(RankFrameRecord& rec,
   return frame;
 }
 
-void FramePipeline::composite_and_gather(const Camera& camera,
-                                         const std::vector<Fragment>& fragments,
+void FramePipeline::composite_and_gather(const Camera& camera, std::vector<Fragment> fragments,
                                          FrameResult& result) {
   RankFrameRecord& rec = result.record;
   std::vector<Image> composited;
   {
     const PhaseClock clock(comm_);
     CompositeStats cs;
-    composited = composite(fragments, mine_, regions_, visibility_ranks(camera), &cs);
+    composited = composite(std::move(fragments), mine_, regions_, visibility_ranks(camera), &cs);
     rec.over_px = cs.over_px;
     for (const Image& region : composited) {
       rec.gather_packed_px += static_cast<std::uint64_t>(region.rect().area());
@@ -273,8 +272,8 @@ FrameResult FramePipeline::render(const Camera& camera) {
   if (options_.composite.scheme != CompositeScheme::Direct) {
     swap_and_gather(camera, local, result);
   } else {
-    const std::vector<Fragment> fragments = redistribute_direct(local, result);
-    if (!options_.redistribution_only) composite_and_gather(camera, fragments, result);
+    std::vector<Fragment> fragments = redistribute_direct(local, result);
+    if (!options_.redistribution_only) composite_and_gather(camera, std::move(fragments), result);
   }
   rec.frame_wall_s = frame_clock.elapsed().wall_s;
   rec.peak_rss_bytes = peak_rss_bytes();

@@ -2,27 +2,27 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 
 namespace deltacast {
 
-std::vector<Image> composite(const std::vector<Fragment>& fragments,
-                             const std::vector<int>& my_regions, const RegionGrid& grid,
-                             const std::vector<int>& visibility_rank, CompositeStats* stats) {
+std::vector<Image> composite(std::vector<Fragment> fragments, const std::vector<int>& my_regions,
+                             const RegionGrid& grid, const std::vector<int>& visibility_rank,
+                             CompositeStats* stats) {
   // slot[region] = index into my_regions, -1 for regions owned elsewhere.
   std::vector<int> slot(static_cast<std::size_t>(grid.count()), -1);
-  std::vector<Image> images;
-  images.reserve(my_regions.size());
   for (std::size_t i = 0; i < my_regions.size(); ++i) {
     const int region = my_regions[i];
     DELTACAST_CHECK_EQ(slot[static_cast<std::size_t>(region)], -1);
     slot[static_cast<std::size_t>(region)] = static_cast<int>(i);
-    images.emplace_back(grid.rect(region));
   }
 
+  std::vector<Image> images;
+  images.reserve(my_regions.size());
   std::uint64_t over_px = 0;
   // Per region, the fragments in front-to-back order.
-  std::vector<std::vector<const Fragment*>> per_region(my_regions.size());
-  for (const Fragment& f : fragments) {
+  std::vector<std::vector<Fragment*>> per_region(my_regions.size());
+  for (Fragment& f : fragments) {
     DELTACAST_CHECK(f.region >= 0 && f.region < grid.count());
     const int s = slot[static_cast<std::size_t>(f.region)];
     if (s < 0) {
@@ -49,9 +49,21 @@ std::vector<Image> composite(const std::vector<Fragment>& fragments,
             std::to_string(list[i - 1]->block) + ", " + std::to_string(list[i]->block) + ")");
       }
     }
-    // Front to back: what is accumulated so far lies in front of the next fragment.
-    Image& out = images[s];
-    for (const Fragment* f : list) {
+    // Front to back: what is accumulated so far lies in front of the next fragment. A front
+    // fragment covering the region is blended over the transparent image where it lies.
+    const Rect region = grid.rect(my_regions[s]);
+    std::size_t next = 0;
+    if (!list.empty() && list[0]->image.rect() == region) {
+      images.push_back(std::move(list[0]->image));
+      for (Rgba& p : images.back().pixels()) p = over(Rgba{}, p);
+      over_px += static_cast<std::uint64_t>(region.area());
+      next = 1;
+    } else {
+      images.emplace_back(region);
+    }
+    Image& out = images.back();
+    for (; next < list.size(); ++next) {
+      const Fragment* f = list[next];
       const Rect& r = f->image.rect();
       over_px += static_cast<std::uint64_t>(r.area());
       for (int y = r.y0; y < r.y1; ++y) {

@@ -74,7 +74,7 @@ class FramePipeline {
   // --algorithm image: the bricks fetched (timed as the redistribution), the tiles rendered.
   std::vector<Fragment> fetch_and_render_tiles(const Camera& camera, FrameResult& result);
   // Direct compositing of this rank's regions from `fragments` and the gather of the frame.
-  void composite_and_gather(const Camera& camera, const std::vector<Fragment>& fragments,
+  void composite_and_gather(const Camera& camera, std::vector<Fragment> fragments,
                             FrameResult& result);
   // The phases of direct send: the render (with the packing it charges) and the redistribution
   // of the fragments.

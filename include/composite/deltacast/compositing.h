@@ -20,10 +20,11 @@ struct CompositeStats {
 // visibility_rank[block] (the position of each block in the front-to-back order, see
 // visibility.h). Pixels no fragment covers stay zero (transparent). Throws InternalError for a
 // fragment of a region not in my_regions, outside its region's rect, of an unknown block, or a
-// second fragment of the same (block, region). `stats` may be null.
-std::vector<Image> composite(const std::vector<Fragment>& fragments,
-                             const std::vector<int>& my_regions, const RegionGrid& grid,
-                             const std::vector<int>& visibility_rank,
+// second fragment of the same (block, region). `stats` may be null. The fragments are consumed: a
+// region's front fragment that covers the whole region becomes that region's image, blended in
+// place (the same pixels as blending it over a transparent image).
+std::vector<Image> composite(std::vector<Fragment> fragments, const std::vector<int>& my_regions,
+                             const RegionGrid& grid, const std::vector<int>& visibility_rank,
                              CompositeStats* stats = nullptr);
 
 }  // namespace deltacast
