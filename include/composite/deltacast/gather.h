@@ -21,6 +21,8 @@ namespace deltacast {
 // frame then holds the values rounded to that format.
 // With `encoding` Sparse the regions travel in the sparse layout (wire_format.h) and the frame is
 // bit for bit the dense one.
+// The root's own regions do not travel: they are written into the frame rounded as the wire would
+// round them (copy_wire_rounded), so the frame is the same whoever owns what.
 Image gather(Communicator& comm, const RegionGrid& grid, const std::vector<int>& owner,
              const std::vector<Image>& my_region_images, int root = 0,
              WirePixelFormat format = WirePixelFormat::Float32,
