@@ -1,5 +1,6 @@
 #include "deltacast/compositing.h"
 
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -46,6 +47,25 @@ TEST(Composite, UncoveredPixelsStayZero) {
   EXPECT_EQ(images[0].at(2, 0), Rgba{});
   EXPECT_EQ(images[0].at(3, 0), Rgba{});
   EXPECT_EQ(images[0].at(2, 1), Rgba{});
+}
+
+TEST(Composite, FrontFragmentCoveringItsRegionIsBlendedOverTransparent) {
+  // Region 0 wholly covered by block 0 in front, with a -0 channel: over() of it on a transparent
+  // image gives +0, which a plain copy of the fragment would not; block 1 behind shows through.
+  const Rgba front{-0.0f, 0.25f, 0, 0.5f};
+  const std::vector<Fragment> fragments = {solid(0, 0, {0, 0, 2, 2}, front),
+                                           solid(1, 0, {0, 1, 2, 2}, kBlue)};
+  CompositeStats stats;
+  const auto images = composite(fragments, {0}, kGrid, {0, 1}, &stats);
+  ASSERT_EQ(images.size(), 1u);
+  EXPECT_EQ(images[0].rect(), (Rect{0, 0, 2, 2}));
+  EXPECT_EQ(stats.over_px, 6u);
+  for (int x = 0; x < 2; ++x) {
+    const Rgba top = images[0].at(x, 0);
+    EXPECT_FALSE(std::signbit(top.r)) << x;
+    EXPECT_EQ(top, over(Rgba{}, front));
+    EXPECT_EQ(images[0].at(x, 1), over(over(Rgba{}, front), kBlue));
+  }
 }
 
 TEST(Composite, RefusesInconsistentFragments) {
