@@ -118,6 +118,42 @@ TEST(SerialPipeline, RedistributeCompositeGatherReproducesTheLocalImage) {
   }
 }
 
+TEST(SerialPipeline, GatherRoundsTheRootsOwnRegionsAsTheWireWould) {
+  // Composited values need not be representable in the wire format: the root's own regions,
+  // which do not travel, must still come out as they would after the wire.
+  const RegionGrid grid{19, 11, 4};
+  const auto owner = assign_regions(grid, 1, Assignment::Random, 3);
+  const std::vector<int> mine = regions_of(owner, 0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  std::vector<Image> regions;
+  for (int region : mine) {
+    regions.emplace_back(grid.rect(region));
+    for (Rgba& p : regions.back().pixels()) {
+      p = unit(rng) < 0.3f ? Rgba{} : Rgba{unit(rng), unit(rng), unit(rng), unit(rng)};
+    }
+  }
+  for (WirePixelFormat format :
+       {WirePixelFormat::Float32, WirePixelFormat::Half, WirePixelFormat::Unorm8}) {
+    for (FragmentEncoding encoding : {FragmentEncoding::Dense, FragmentEncoding::Sparse}) {
+      SCOPED_TRACE(std::string(to_string(format)) +
+                   (encoding == FragmentEncoding::Sparse ? " sparse" : " dense"));
+      SerialCommunicator comm;
+      const Image frame = gather(comm, grid, owner, regions, 0, format, encoding);
+      EXPECT_EQ(comm.counters().bytes_sent, 0u);
+      ASSERT_EQ(frame.rect(), grid.screen());
+      for (std::size_t i = 0; i < mine.size(); ++i) {
+        const Rect r = grid.rect(mine[i]);
+        for (int y = r.y0; y < r.y1; ++y) {
+          for (int x = r.x0; x < r.x1; ++x) {
+            ASSERT_EQ(frame.at(x, y), wire_rounded(regions[i].at(x, y), format)) << x << "," << y;
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(ParseExchangeMethod, AcceptsTheTwoNamesOnly) {
   EXPECT_EQ(parse_exchange_method("alltoallv"), ExchangeMethod::Alltoallv);
   EXPECT_EQ(parse_exchange_method("p2p"), ExchangeMethod::PointToPoint);
