@@ -7,8 +7,8 @@
 #               of the libraries for 5 s of fuzzing per target cost 2m42s of the test command;
 #               measured from a fresh clone on a 2-core machine, idle, no ccache, packages
 #               already installed: 7m09s, every test passing (410 normal, 365 sanitizer unit and 32
-#               sanitizer MPI tests; the last 84 s of it) (on an earlier, slower machine of the same kind:
-#               13m33s and 15m57s, normal build 3m30s, sanitizer build 5m32s)
+#               sanitizer MPI tests; the last 84 s of it); on an earlier, slower machine of
+#               the same kind: 13m33s and 15m57s, normal build 3m30s, sanitizer build 5m32s
 #   --normal    the build-test suite only: every unit test, the MPI tests at their rank counts
 #               (1 to 8), the bad-input matrix, determinism and signal tests at 1 and 4 ranks, the
 #               fault test, the fuzz corpora replayed, and, with SimGrid installed, the SMPI
