@@ -19,7 +19,8 @@ glm::vec3 parse_vec3(const std::string& text, const std::string& option) {
   glm::vec3 v(0.0f);
   if (parse_float3(text, &v)) return v;
   throw UserError(option + " " + escape_input(text) +
-                  " is not three numbers: give X,Y,Z such as 0.5,0.5,3");
+                  " is not three finite numbers: give X,Y,Z such as 0.5,0.5,3, each at most "
+                  "3.4e38 in magnitude");
 }
 
 namespace {

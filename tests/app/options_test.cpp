@@ -529,6 +529,10 @@ TEST(ParseOptionsErrors, UnknownOptionsAndMissingValues) {
 TEST(ParseOptionsErrors, Vectors) {
   expect_mentions(error_of({"--eye", "1,2"}), {"--eye", "1,2"});
   expect_mentions(error_of({"--eye", "1,2,x"}), {"--eye", "1,2,x"});
+  // Past float's range or not finite: the line says what range is accepted.
+  for (const char* bad : {"1e39,0,0", "nan,0,0", "0,inf,0"}) {
+    expect_mentions(error_of({"--eye", bad}), {"--eye", bad, "three finite numbers", "3.4e38"});
+  }
   expect_mentions(error_of({"--eye", "1,2,3,4"}), {"--eye", "1,2,3,4"});
   expect_mentions(error_of({"--look-at", "a,b,c"}), {"--look-at", "a,b,c"});
   expect_mentions(error_of({"--up", "1,,2"}), {"--up", "1,,2"});
