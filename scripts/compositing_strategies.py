@@ -179,6 +179,8 @@ def main() -> int:
         args.frames = 1 if args.quick else 2
     if args.host_frames is None:
         args.host_frames = 3 if args.quick else 8
+    if args.frames < 1 or args.host_frames < 1:
+        ap.error("--frames and --host-frames must be at least 1")
     nodes = [8, 27] if args.quick else [8, 27, 64, 125, 216]
     images = [256] if args.quick else [256, 512]
     host_ranks = [2, 4] if args.quick else [2, 4, 8]

@@ -48,7 +48,6 @@ void check_algorithm(const CLI::App& app, Options& o) {
 
 // Options of the other render mode are accepted (a script may switch modes) but said to be unused.
 void warn_of_the_other_mode(const CLI::App& app, Options& o) {
-  // Options of the other mode are accepted (a script may switch modes) but said to be unused.
   const bool iso = o.render.mode == RenderMode::Iso;
   // The lighting weights serve iso and shaded dvr.
   const std::vector<const char*> dvr_only{"--tf", "--tf-range", "--opacity-unit", "--shade"};

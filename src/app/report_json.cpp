@@ -32,7 +32,7 @@ nlohmann::json run_json(const Options& o, int ranks, const MeshShape& mesh) {
   j["exchange"] = std::string(to_string(o.exchange));
   j["composite"] = to_string(resolved_composite(o.composite, ranks));
   j["sparse"] = o.sparse;
-  j["algorithm"] = o.algorithm == Algorithm::Image ? "image" : "object";
+  j["algorithm"] = std::string(name_of(kAlgorithms, o.algorithm));
   j["cache_bytes"] = o.cache_bytes;
   j["mesh"] = to_string(mesh);
   j["machine"] = {{"link_bytes_per_s", o.machine.link_bytes_per_s},

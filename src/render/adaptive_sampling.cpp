@@ -198,7 +198,7 @@ void cast_adaptive(const Camera& camera, const BlockCaster& caster, WorkerPool* 
   const RenderSettings& settings = caster.settings();
   const Rect rect = image.rect();
   const int s = settings.adaptive_lattice_px;
-  const ContributionMask mask(camera, caster, rect, nullptr, nullptr, /*box_queries=*/true);
+  const ContributionMask mask(camera, caster, rect, pool, &stats, /*box_queries=*/true);
   // The squares meeting the rect, anchored at global multiples of s.
   const int sx0 = floor_div(rect.x0, s), sy0 = floor_div(rect.y0, s);
   const int nx = floor_div(rect.x1 - 1, s) - sx0 + 1, ny = floor_div(rect.y1 - 1, s) - sy0 + 1;

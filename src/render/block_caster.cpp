@@ -73,8 +73,8 @@ bool BlockCaster::widest_available() {
 bool BlockCaster::find_samples(const Ray& ray, glm::vec2 depths, RaySetup* out, std::int64_t* k_lo,
                                std::int64_t* k_hi) const {
   RaySetup& r = *out;
-  if (!setup_ray(ray, voxels_.grid(), inv_spacing_, dt_, &r)) return false;
   if (!(depths.x <= depths.y)) return false;
+  if (!setup_ray(ray, voxels_.grid(), inv_spacing_, dt_, &r)) return false;
   // The samples to visit: within the depths, if given, and owned (decided from their float
   // positions, sample_range.h). A sample whose computed position lies in a node is within rounding
   // of the ray's point at its t, so its t is within the node's depth range but for that rounding,
@@ -114,13 +114,13 @@ Rgba BlockCaster::cast_run(const RaySetup& r, std::int64_t k_lo, std::int64_t k_
                            RenderStats& stats) const {
   ++stats.rays;
   if (settings_.mode == RenderMode::Dvr) {
-    if (sampler_.quads() && k_lo >= -kLaneLimit && k_hi <= kLaneLimit) {
 #if DELTACAST_WIDE_LANES
-      if (wide_ && skipping_) {
-        if (widest_ && !shade_) return cast_dvr_lanes16(r, k_lo, k_hi, stats);
-        return cast_dvr_lanes8(r, k_lo, k_hi, stats);
-      }
+    if (wide_run(k_lo, k_hi)) {
+      return sixteen_lanes() ? cast_dvr_lanes16(r, k_lo, k_hi, stats)
+                             : cast_dvr_lanes8(r, k_lo, k_hi, stats);
+    }
 #endif
+    if (sampler_.quads() && k_lo >= -kLaneLimit && k_hi <= kLaneLimit) {
       return cast_dvr_lanes(r, k_lo, k_hi, stats);
     }
   } else if (sampler_.pairs()) {
@@ -146,7 +146,7 @@ void BlockCaster::cast_pair(const Ray& a, glm::vec2 depths_a, const Ray& b, glm:
 #if DELTACAST_WIDE_LANES
   if (has_a && has_b && wide_run(a_lo, a_hi) && wide_run(b_lo, b_hi)) {
     stats.rays += 2;
-    if (widest_ && !shade_) {
+    if (sixteen_lanes()) {
       cast_dvr_lanes16_pair(ra, a_lo, a_hi, rb, b_lo, b_hi, stats, out_a, out_b);
     } else {
       cast_dvr_lanes8_pair(ra, a_lo, a_hi, rb, b_lo, b_hi, stats, out_a, out_b);

@@ -1,8 +1,9 @@
 // Internal to deltacast::render: the caster of one block's rays, shared by full and adaptive
 // image sampling. Everything here is read-only once built, so threads share one BlockCaster. Its
 // members are defined by concern: block_caster.cpp (set-up and the dispatch of a ray),
-// octree_skip.cpp (skip tables, skip_end), dvr_kernels.cpp and dvr_kernels_avx2.cpp (dvr),
-// iso_kernels.cpp (iso, refinement and shading).
+// octree_skip.cpp (skip tables, skip_end), dvr_kernels.cpp, dvr_kernels_avx2.cpp,
+// dvr_light_avx2.cpp and dvr_kernels_avx512.cpp (dvr), iso_kernels.cpp (iso, refinement and
+// shading).
 #pragma once
 
 #include <algorithm>
@@ -174,6 +175,8 @@ class BlockCaster {
   Rgba cast_run(const RaySetup& r, std::int64_t k_lo, std::int64_t k_hi, RenderStats& stats) const;
   // Whether cast_run takes the run to cast_dvr_lanes8 or cast_dvr_lanes16.
   bool wide_run(std::int64_t k_lo, std::int64_t k_hi) const;
+  // Of those, whether the sixteen-lane kernel (unshaded only) takes it.
+  bool sixteen_lanes() const { return widest_ && !shade_; }
   // The same loops as cast_dvr and cast_iso, in vector registers, with the brick's skip flag
   // looked up only when a sample enters another brick. cast_dvr_lanes requires
   // sampler_.quads() and k_lo, k_hi within 32 bits with room for 4 more; cast_iso_lanes

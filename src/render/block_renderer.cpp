@@ -59,16 +59,17 @@ void check_settings(const RenderSettings& settings) {
 // Rows taken at a time from a band's counter: few enough that the bands even out at the end.
 constexpr int kRowsPerTake = 2;
 
-// Every row of `rect`, shared out to `threads` workers; each pixel is computed alone, so the
+// The depths of a pixel without a mask: all of the ray.
+constexpr glm::vec2 kAllDepths(-std::numeric_limits<float>::infinity(),
+                               std::numeric_limits<float>::infinity());
+
+// Every row of `rect`, shared out to `pool`'s threads; each pixel is computed alone, so the
 // image does not depend on the thread count. The rows are cut into one contiguous band per
 // worker, which it works through from the top, and a worker whose band is done takes rows from
 // the next bands that are not: neighbouring rows read the same bricks, and on one core they share
 // its cache (rows dealt out one at a time left each core's cache holding the whole frame's
 // bricks). With `mask`, pixels it leaves unmarked are not cast: their rays are exactly empty, and
 // the image already holds zero there.
-// The depths of a pixel without a mask: all of the ray.
-constexpr glm::vec2 kAllDepths(-std::numeric_limits<float>::infinity(),
-                               std::numeric_limits<float>::infinity());
 
 void cast_rows(const Camera& camera, const detail::BlockCaster& caster,
                const detail::ContributionMask* mask, detail::WorkerPool* pool, Image& image,

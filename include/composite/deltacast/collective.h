@@ -28,11 +28,12 @@ class AgreedUserError : public UserError {
   using UserError::UserError;
 };
 
-// A failure that is not the user's (an output that could not be written: a full disk) that every
-// rank has agreed on: printed once, on the root, and every rank exits with status 3 through
-// MPI_Finalize. Ending the job with MPI_Abort instead, while the other ranks wait in a later
-// collective or in MPI_Finalize, leaves it to the launcher's teardown, and Open MPI's mpirun
-// then now and then hangs or crashes in its own PMIx finalize after every rank is gone.
+// A failure that is not a UserError (an exception from a library while an output is written; a
+// full disk is a UserError and stays one) that every rank has agreed on: printed once, on the
+// root, and every rank exits with status 3 through MPI_Finalize. Ending the job with MPI_Abort
+// instead, while the other ranks wait in a later collective or in MPI_Finalize, leaves it to the
+// launcher's teardown, and Open MPI's mpirun then now and then hangs or crashes in its own PMIx
+// finalize after every rank is gone.
 class AgreedRunError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
